@@ -1,0 +1,2 @@
+# alloc: see include/twtlkit/alloc/ (no sources yet)
+twtlkit_module(alloc DEPS twtlkit::verify)

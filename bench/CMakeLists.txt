@@ -1,0 +1,8 @@
+# Google Benchmark programs; run them from the build tree (see README "Performance").
+function(twtlkit_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_DEPS} benchmark::benchmark twtlkit_warnings)
+  target_compile_features(${name} PRIVATE cxx_std_20)
+endfunction()
+# One twtlkit_bench() per module, added as the modules land.

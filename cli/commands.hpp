@@ -1,0 +1,16 @@
+#pragma once
+// The twtlkit subcommands. Each lives in its own <name>_command.cpp and registers itself on the
+// CLI11 app; main.cpp calls every register_* function. A command's callback stores its exit code in
+// Context: 0 success, 1 bad specification / invalid result, 2 bad usage or malformed input.
+
+#include <CLI/CLI.hpp>
+
+namespace twtlkit::cli {
+
+struct Context {
+  int exit_code = 0;
+};
+
+// One line per command, added as the commands land:
+
+}  // namespace twtlkit::cli

@@ -1,0 +1,72 @@
+#include "io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+namespace twtlkit::cli {
+
+std::optional<std::string> read_text(const std::string& path, std::string& error) {
+  if (path == "-") {
+    std::ostringstream buffer;
+    buffer << std::cin.rdbuf();
+    return buffer.str();
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = path + ": is a directory";
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot open for reading";
+    return std::nullopt;
+  }
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    error = path + ": read error";
+    return std::nullopt;
+  }
+  return content;
+}
+
+bool write_text(const std::string& path, const std::string& content, bool overwrite,
+                std::string& error) {
+  if (path == "-") {
+    std::cout << content;
+    std::cout.flush();
+    return static_cast<bool>(std::cout);
+  }
+  std::error_code ec;
+  if (!overwrite && std::filesystem::exists(path, ec)) {
+    error = path + ": exists; pass --force to replace it";
+    return false;
+  }
+  // Write to a sibling temporary and rename, so a failed write never leaves half a file.
+  const std::string temporary = path + ".tmp-twtlkit";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      error = path + ": cannot open for writing";
+      return false;
+    }
+    out << content;
+    out.flush();
+    if (!out) {
+      error = path + ": write error";
+      std::filesystem::remove(temporary, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    error = path + ": " + ec.message();
+    std::filesystem::remove(temporary, ec);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace twtlkit::cli

@@ -1,0 +1,19 @@
+#pragma once
+// File helpers shared by the commands: "-" means stdin/stdout, output files are never overwritten
+// unless the user passed --force.
+
+#include <optional>
+#include <string>
+
+namespace twtlkit::cli {
+
+/// Reads a whole file ("-" = stdin). On failure returns nullopt and sets `error` to a message
+/// naming the file.
+[[nodiscard]] std::optional<std::string> read_text(const std::string& path, std::string& error);
+
+/// Writes `content` to `path` ("-" = stdout). Refuses to replace an existing file unless
+/// `overwrite`; returns false with `error` set on any failure.
+[[nodiscard]] bool write_text(const std::string& path, const std::string& content, bool overwrite,
+                              std::string& error);
+
+}  // namespace twtlkit::cli

@@ -1,0 +1,29 @@
+// twtlkit: check TWTL specs, compute certified lower bounds, allocate and audit.
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "twtlkit — certified multi-robot allocation of time-window temporal logic (TWTL) tasks.\n"
+      "Checks TWTL specs, builds DFAs, computes certified lower bounds on task-completion\n"
+      "probability, allocates tasks and audits allocation certificates exactly."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "twtlkit 0.1.0");
+
+  twtlkit::cli::Context context;
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return 2;  // bad usage
+  }
+  return context.exit_code;
+}

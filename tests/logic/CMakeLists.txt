@@ -1,0 +1,4 @@
+twtlkit_test(logic_tests
+  SOURCES
+    diagnostic_test.cpp
+  DEPS twtlkit::logic)
