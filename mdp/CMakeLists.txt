@@ -1,2 +1,7 @@
-# mdp: see include/twtlkit/mdp/ (no sources yet)
-twtlkit_module(mdp DEPS twtlkit::automata)
+# mdp: labeled MDPs (CSR), scenarios (YAML), the grid robot model, product MDPs, distance-to-F⊗, π^ε.
+twtlkit_module(mdp
+  SOURCES
+    src/labeled_mdp.cpp
+  DEPS twtlkit::automata
+  PRIVATE_DEPS yaml-cpp
+)
