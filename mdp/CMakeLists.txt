@@ -2,6 +2,7 @@
 twtlkit_module(mdp
   SOURCES
     src/labeled_mdp.cpp
+    src/learning.cpp src/simulator.cpp
   DEPS twtlkit::automata
   PRIVATE_DEPS yaml-cpp
 )

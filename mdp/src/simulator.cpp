@@ -27,4 +27,16 @@ StepOutcome simulate_step(const World& world, MdpState state, Action action, Rng
   return simulate_choice(world, c, rng);
 }
 
+ProductStepOutcome simulate_product_choice(const World& world, const ProductMdp& product,
+                                           ProductChoice choice, Rng& rng) {
+  const Choice c = product.mdp_choice(choice);
+  if (!c.valid())
+    throw std::invalid_argument("simulate_product_choice: product state " +
+                                std::to_string(product.state_of(choice).value()) +
+                                " is absorbing; it has no move to simulate");
+  const double u = uniform01(rng);
+  const std::size_t k = world.dynamics->sample(*world.mdp, c, u);
+  return {product.successors(choice)[k], world.mdp->successors(c)[k], world.mdp->reward(c)};
+}
+
 }  // namespace twtlkit::mdp

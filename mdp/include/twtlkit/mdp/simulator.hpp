@@ -6,6 +6,7 @@
 
 #include "twtlkit/mdp/labeled_mdp.hpp"
 #include "twtlkit/mdp/learning.hpp"
+#include "twtlkit/mdp/product.hpp"
 
 namespace twtlkit::mdp {
 
@@ -29,5 +30,19 @@ struct World {
 
 /// Same for an already-resolved choice (saves the O(log actions) lookup in hot loops).
 [[nodiscard]] StepOutcome simulate_choice(const World& world, Choice choice, Rng& rng);
+
+/// What a robot observes after one step in a product MDP built over world.mdp.
+struct ProductStepOutcome {
+  ProductState next;
+  MdpState next_mdp;
+  double reward = 0.0;
+};
+
+/// Takes product choice `choice` (not an absorbing self-loop) in the true dynamics: samples the
+/// successor index k of the underlying MDP choice and moves to product successor k (product.hpp keeps
+/// the two successor lists aligned). Throws std::invalid_argument for an absorbing self-loop.
+[[nodiscard]] ProductStepOutcome simulate_product_choice(const World& world,
+                                                         const ProductMdp& product,
+                                                         ProductChoice choice, Rng& rng);
 
 }  // namespace twtlkit::mdp
