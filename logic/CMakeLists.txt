@@ -3,4 +3,8 @@ twtlkit_module(logic
   SOURCES
     src/diagnostic.cpp
     src/formula.cpp
+    src/monitor.cpp
+    src/parse.cpp
+    src/print.cpp
+    src/trace.cpp
 )

@@ -1,0 +1,256 @@
+#include "twtlkit/logic/monitor.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <unordered_map>
+#include <variant>
+
+namespace twtlkit::logic {
+
+namespace {
+
+/// Memoized evaluation of "earliest completion of node started at t" over a word of `length`
+/// positions, of which the first `known` are the given letters and the rest are unknown
+/// (every literal true there: the optimistic reading monitor() uses to decide violations).
+class Evaluator {
+ public:
+  Evaluator(const std::vector<std::string>& props, std::span<const Letter> word, std::size_t known,
+            std::size_t length, MonitorOptions options)
+      : word_(word), known_(known), length_(length), options_(options) {
+    for (std::size_t i = 0; i < props.size(); ++i) bits_.emplace(props[i], i);
+  }
+
+  static constexpr std::int64_t kNone = -1;
+  static constexpr std::int64_t kUnset = -2;
+
+  /// Earliest completion step of `f` started at `t`, or kNone.
+  std::int64_t completion(const Formula& f, std::size_t t) {
+    if (t >= length_) return kNone;
+    auto& row = memo_[&f];
+    if (row.empty()) row.assign(length_, kUnset);
+    if (row[t] != kUnset) return row[t];
+    const std::int64_t result = compute(f, t);
+    // `row` may have been invalidated by insertions during compute(); look it up again.
+    memo_[&f][t] = result;
+    return result;
+  }
+
+  /// Inclusive deadline of window `w` started at t (kNone: the window is empty).
+  std::int64_t deadline(const Within& w, std::size_t t) const {
+    if (options_.unbounded) return static_cast<std::int64_t>(length_) - 1;
+    const std::int64_t hi = static_cast<std::int64_t>(w.hi) + options_.relaxation;
+    if (hi < static_cast<std::int64_t>(w.lo)) return kNone;
+    return static_cast<std::int64_t>(t) + hi;
+  }
+
+  /// The smallest start s of window `w` (started at t) whose attempt completes at `c`.
+  std::size_t witness_start(const Within& w, std::size_t t, std::int64_t c) {
+    for (std::size_t s = t + w.lo; static_cast<std::int64_t>(s) <= c; ++s)
+      if (completion(*w.operand, s) == c) return s;
+    throw std::logic_error("monitor: no witness start for a completed window");
+  }
+
+ private:
+  bool literal(const Hold& h, std::size_t i) const {
+    if (!h.proposition) return !h.negated;  // the constant true (or, negated, false)
+    if (i >= known_) return true;           // unknown letter: optimistic
+    const auto it = bits_.find(*h.proposition);
+    if (it == bits_.end())
+      throw std::invalid_argument("monitor: proposition '" + *h.proposition +
+                                  "' of the formula is missing from the proposition list");
+    if (it->second >= 32)
+      throw std::invalid_argument("monitor: proposition '" + *h.proposition +
+                                  "' has bit index >= 32, beyond a Letter");
+    return holds(word_[i], it->second) != h.negated;
+  }
+
+  std::int64_t compute(const Formula& f, std::size_t t) {
+    if (const auto* h = std::get_if<Hold>(&f.node)) {
+      if (t + h->duration >= length_) return kNone;
+      for (std::size_t i = t; i <= t + h->duration; ++i)
+        if (!literal(*h, i)) return kNone;
+      return static_cast<std::int64_t>(t + h->duration);
+    }
+    if (const auto* c = std::get_if<Conjunction>(&f.node)) {
+      const std::int64_t l = completion(*c->lhs, t);
+      if (l == kNone) return kNone;
+      const std::int64_t r = completion(*c->rhs, t);
+      if (r == kNone) return kNone;
+      return std::max(l, r);
+    }
+    if (const auto* d = std::get_if<Disjunction>(&f.node)) {
+      const std::int64_t l = completion(*d->lhs, t);
+      const std::int64_t r = completion(*d->rhs, t);
+      if (l == kNone) return r;
+      if (r == kNone) return l;
+      return std::min(l, r);
+    }
+    if (const auto* k = std::get_if<Concatenation>(&f.node)) {
+      const std::int64_t first = completion(*k->first, t);
+      if (first == kNone) return kNone;
+      return completion(*k->second, static_cast<std::size_t>(first) + 1);
+    }
+    if (const auto* w = std::get_if<Within>(&f.node)) {
+      const std::int64_t last = deadline(*w, t);
+      if (last == kNone) return kNone;
+      std::int64_t best = kNone;
+      // Every start s in [t+a, deadline] is an attempt; an attempt completes no earlier than s,
+      // so once s passes the best completion found no later start can improve it.
+      for (std::size_t s = t + w->lo; static_cast<std::int64_t>(s) <= last && s < length_; ++s) {
+        if (best != kNone && static_cast<std::int64_t>(s) > best) break;
+        const std::int64_t c = completion(*w->operand, s);
+        if (c != kNone && c <= last && (best == kNone || c < best)) best = c;
+      }
+      return best;
+    }
+    throw std::invalid_argument(
+        "monitor: general negation of a non-atomic formula is not supported (only negated "
+        "atoms H^d !p)");
+  }
+
+  std::span<const Letter> word_;
+  std::size_t known_;
+  std::size_t length_;
+  MonitorOptions options_;
+  std::unordered_map<std::string, std::size_t> bits_;
+  std::unordered_map<const Formula*, std::vector<std::int64_t>> memo_;
+};
+
+std::optional<std::size_t> to_optional(std::int64_t c) {
+  if (c < 0) return std::nullopt;
+  return static_cast<std::size_t>(c);
+}
+
+/// Number of Within nodes in each subtree (pre-order indexing of windows without relying on
+/// node identity, so shared subtrees are indexed like logic::windows does).
+std::size_t window_count(const Formula& f) { return windows(f).size(); }
+
+/// Walks the earliest-completion witness of `f` started at t (which completes), recording the
+/// lateness of each window instance at its pre-order index `first_window`.
+void walk_witness(Evaluator& ev, const Formula& f, std::size_t t, std::size_t first_window,
+                  std::vector<std::optional<std::int64_t>>& lateness) {
+  const std::int64_t c = ev.completion(f, t);
+  if (c < 0) throw std::logic_error("monitor: witness walk reached a non-completing subformula");
+  if (std::holds_alternative<Hold>(f.node)) return;
+  if (const auto* x = std::get_if<Conjunction>(&f.node)) {
+    walk_witness(ev, *x->lhs, t, first_window, lateness);
+    walk_witness(ev, *x->rhs, t, first_window + window_count(*x->lhs), lateness);
+    return;
+  }
+  if (const auto* x = std::get_if<Disjunction>(&f.node)) {
+    if (ev.completion(*x->lhs, t) == c)
+      walk_witness(ev, *x->lhs, t, first_window, lateness);
+    else
+      walk_witness(ev, *x->rhs, t, first_window + window_count(*x->lhs), lateness);
+    return;
+  }
+  if (const auto* x = std::get_if<Concatenation>(&f.node)) {
+    const std::int64_t c1 = ev.completion(*x->first, t);
+    walk_witness(ev, *x->first, t, first_window, lateness);
+    walk_witness(ev, *x->second, static_cast<std::size_t>(c1) + 1,
+                 first_window + window_count(*x->first), lateness);
+    return;
+  }
+  if (const auto* x = std::get_if<Within>(&f.node)) {
+    const std::int64_t late = c - (static_cast<std::int64_t>(t) + static_cast<std::int64_t>(x->hi));
+    auto& slot = lateness[first_window];
+    slot = slot ? std::max(*slot, late) : late;
+    walk_witness(ev, *x->operand, ev.witness_start(*x, t, c), first_window + 1, lateness);
+    return;
+  }
+  throw std::invalid_argument("monitor: general negation is not supported");
+}
+
+}  // namespace
+
+bool monitor_violation_is_exact(const Formula& f) {
+  std::unordered_map<std::string, int> polarity;  // bit 0: positive, bit 1: negative
+  bool mixed = false;
+  auto visit = [&](auto&& self, const Formula& g) -> void {
+    if (const auto* h = std::get_if<Hold>(&g.node)) {
+      if (h->proposition) {
+        int& p = polarity[*h->proposition];
+        p |= h->negated ? 2 : 1;
+        if (p == 3) mixed = true;
+      }
+    } else if (const auto* n = std::get_if<Negation>(&g.node)) {
+      self(self, *n->operand);
+    } else if (const auto* c = std::get_if<Conjunction>(&g.node)) {
+      self(self, *c->lhs);
+      self(self, *c->rhs);
+    } else if (const auto* d = std::get_if<Disjunction>(&g.node)) {
+      self(self, *d->lhs);
+      self(self, *d->rhs);
+    } else if (const auto* k = std::get_if<Concatenation>(&g.node)) {
+      self(self, *k->first);
+      self(self, *k->second);
+    } else if (const auto* w = std::get_if<Within>(&g.node)) {
+      self(self, *w->operand);
+    }
+  };
+  visit(visit, f);
+  return !mixed;
+}
+
+std::optional<std::size_t> earliest_completion(const Formula& f,
+                                               const std::vector<std::string>& props,
+                                               std::span<const Letter> word, std::size_t start,
+                                               const MonitorOptions& options) {
+  Evaluator ev(props, word, word.size(), word.size(), options);
+  return to_optional(ev.completion(f, start));
+}
+
+bool satisfies(const Formula& f, const std::vector<std::string>& props,
+               std::span<const Letter> word) {
+  return earliest_completion(f, props, word).has_value();
+}
+
+MonitorResult monitor(const Formula& f, const std::vector<std::string>& props,
+                      std::span<const Letter> word) {
+  if (const auto c = earliest_completion(f, props, word))
+    return MonitorResult{Verdict::Satisfied, c};
+  // Started at 0 with relaxation 0, φ completes by ‖φ‖ or never, so ‖φ‖ + 1 positions suffice.
+  const std::size_t horizon = static_cast<std::size_t>(time_bound(f)) + 1;
+  const std::size_t length = std::max(word.size(), horizon);
+  {
+    Evaluator ev(props, word, 0, length, {});
+    if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, std::nullopt};
+  }
+  for (std::size_t k = 0; k < word.size(); ++k) {
+    Evaluator ev(props, word, k + 1, length, {});
+    if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, k};
+  }
+  return MonitorResult{Verdict::Undecided, std::nullopt};
+}
+
+std::int64_t min_relaxation(const Formula& f) {
+  const auto ws = windows(f);
+  if (ws.empty()) return 0;
+  std::int64_t t = static_cast<std::int64_t>(ws.front()->lo) - static_cast<std::int64_t>(ws.front()->hi);
+  for (const Within* w : ws)
+    t = std::max(t, static_cast<std::int64_t>(w->lo) - static_cast<std::int64_t>(w->hi));
+  return t;
+}
+
+std::optional<Relaxation> temporal_relaxation(const Formula& f,
+                                              const std::vector<std::string>& props,
+                                              std::span<const Letter> word) {
+  const std::int64_t lowest = min_relaxation(f);
+  // At t ≥ |w| every window started inside the word reaches past its end: φ(t) reads the word
+  // exactly as the unbounded relaxation, so larger t need not be tried.
+  const std::int64_t highest = std::max(lowest, static_cast<std::int64_t>(word.size()));
+  for (std::int64_t t = lowest; t <= highest; ++t) {
+    MonitorOptions options;
+    options.relaxation = t;
+    Evaluator ev(props, word, word.size(), word.size(), options);
+    if (ev.completion(f, 0) < 0) continue;
+    Relaxation r;
+    r.max = t;
+    r.per_window.assign(window_count(f), std::nullopt);
+    walk_witness(ev, f, 0, 0, r.per_window);
+    return r;
+  }
+  return std::nullopt;
+}
+
+}  // namespace twtlkit::logic
