@@ -3,5 +3,11 @@
 twtlkit_module(automata
   SOURCES
     src/dfa.cpp
+    src/monitor.cpp
+    src/construct.cpp
+    src/algorithms.cpp
+    src/export.cpp
+    src/dot.cpp
   DEPS twtlkit::logic
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::graph
 )

@@ -1,0 +1,67 @@
+#pragma once
+// From TWTL formulas to DFAs: the normal DFA (accepts the words having a prefix that satisfies φ)
+// and the temporally relaxed DFA (PyTWTL's "infinity" DFA, paper Fig. 2b: accepts the words that
+// satisfy φ(τ) for some relaxation τ of the windows).
+//
+// Construction (ours, not PyTWTL's): the DFA is the reachable part of an online monitor of the
+// completion semantics (TCS 2017 Def. 3.2 as read in issue 2: a subformula started at step t
+// completes at its earliest satisfying step). A monitor state is hash-consed per subformula:
+//   H^d s       letters still needed;
+//   φ1 · φ2     (phase 1, state of φ1) or (phase 2, state of φ2);
+//   φ1 ∧ / ∨ φ2 the pair of component states (∧: a finished component is "done"; ∨: "failed");
+//   [φ]^[a,b]   elapsed steps e and the set of states of the attempts of φ still alive (a fresh
+//               attempt joins at every step with e ≥ a; every start counts).
+// Attempt sets are canonical antichains: an attempt is dropped when another one provably
+// completes no later on every continuation (structural domination, see src/monitor.cpp), or when
+// it cannot complete before the window closes. That keeps e.g. the nested family
+// [[H^1 a]^[0,n] · [H^1 b]^[0,n]]^[0,3n] at O(n²) states. The relaxed DFA reads every window as
+// [a, ∞) (satisfaction of φ(τ) is upward closed in τ), so its elapsed counters stop at a.
+// States that cannot reach acceptance are trimmed: rejection is a missing transition. The
+// accepting state is absorbing on every letter.
+//
+// Cost: O(Σ over subformulas of (monitor states × local letters) + DFA states × 2^|AP|) time
+// with memoised transitions, times the squared attempt-set size for the domination check;
+// memory O(monitor states + DFA states · 2^|AP|).
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+#include "twtlkit/automata/dfa.hpp"
+#include "twtlkit/logic/formula.hpp"
+
+namespace twtlkit::automata {
+
+struct DfaOptions {
+  /// Largest number of DFA states (before trimming) the construction may create.
+  std::size_t max_states = 5'000'000;
+  /// Largest number of subformula monitor states (summed over all subformulas).
+  std::size_t max_monitor_states = 20'000'000;
+};
+
+/// Thrown when a construction would exceed DfaOptions; `count()` is the size that was reached.
+class SizeLimitExceeded : public std::runtime_error {
+ public:
+  SizeLimitExceeded(const std::string& what, std::size_t count)
+      : std::runtime_error(what), count_(count) {}
+  [[nodiscard]] std::size_t count() const { return count_; }
+
+ private:
+  std::size_t count_;
+};
+
+/// The normal DFA of φ over the alphabet 2^propositions(φ): accepts exactly the words that have a
+/// prefix satisfying φ. Trimmed, not minimized. Throws std::invalid_argument for a negation of a
+/// non-atomic subformula or more than logic::kMaxPropositions propositions, SizeLimitExceeded
+/// past the limits. The Dfa's formula() text is logic::to_string(φ).
+[[nodiscard]] Dfa to_dfa(const logic::Formula& f, const DfaOptions& options = {});
+
+/// The relaxed DFA of φ: accepts exactly the words that have a prefix satisfying φ(τ) for some
+/// relaxation τ ∈ ℤ^windows (each window [a,b] read as [a, b+τ_i]), i.e. φ with every window read
+/// as [a, ∞). Trimmed, not minimized; same errors as to_dfa.
+[[nodiscard]] Dfa to_relaxed_dfa(const logic::Formula& f, const DfaOptions& options = {});
+
+/// Either of the two, by kind.
+[[nodiscard]] Dfa to_dfa(const logic::Formula& f, DfaKind kind, const DfaOptions& options = {});
+
+}  // namespace twtlkit::automata

@@ -1,0 +1,416 @@
+#include "monitor.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+#include "twtlkit/automata/construct.hpp"
+
+namespace twtlkit::automata::detail {
+
+namespace {
+
+std::uint32_t sat_add(std::uint32_t a, std::uint32_t b) {
+  if (a == kInf || b == kInf) return kInf;
+  const std::uint64_t s = std::uint64_t{a} + b;
+  return s >= kInf ? kInf : static_cast<std::uint32_t>(s);
+}
+
+void merge_bits(std::vector<std::uint8_t>& into, const std::vector<std::uint8_t>& from) {
+  std::vector<std::uint8_t> out;
+  std::set_union(into.begin(), into.end(), from.begin(), from.end(), std::back_inserter(out));
+  into = std::move(out);
+}
+
+}  // namespace
+
+OnlineMonitor::OnlineMonitor(const logic::Formula& f, const std::vector<std::string>& propositions,
+                             WindowMode mode, std::size_t max_states)
+    : mode_(mode), max_states_(max_states) {
+  std::vector<std::pair<const logic::Formula*, std::uint32_t>> seen;
+  root_ = build(f, propositions, seen);
+}
+
+std::uint32_t OnlineMonitor::build(
+    const logic::Formula& f, const std::vector<std::string>& propositions,
+    std::vector<std::pair<const logic::Formula*, std::uint32_t>>& seen) {
+  for (const auto& [p, id] : seen)
+    if (p == &f) return id;
+  Node nd;
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, logic::Hold>) {
+          nd.kind = Kind::Hold;
+          nd.duration = x.duration;
+          nd.negated = x.negated;
+          if (x.proposition) {
+            const auto bit = logic::proposition_bit(propositions, *x.proposition);
+            if (!bit)
+              throw std::invalid_argument("to_dfa: proposition '" + *x.proposition +
+                                          "' is not in the proposition list");
+            nd.bit = static_cast<int>(*bit);
+            nd.bits = {static_cast<std::uint8_t>(*bit)};
+          }
+          // H^d ¬true never completes; everything else needs d+1 letters.
+          nd.min_letters = (!x.proposition && x.negated) ? kInf : sat_add(x.duration, 1);
+        } else if constexpr (std::is_same_v<T, logic::Negation>) {
+          throw std::invalid_argument(
+              "to_dfa: negation of a non-atomic subformula is not supported (only H^d !p); "
+              "rewrite the formula without it");
+        } else if constexpr (std::is_same_v<T, logic::Within>) {
+          nd.kind = Kind::Within;
+          nd.lhs = build(*x.operand, propositions, seen);
+          nd.lo = x.lo;
+          nd.hi = x.hi;
+          if (x.lo > x.hi)
+            throw std::invalid_argument("to_dfa: window [" + std::to_string(x.lo) + "," +
+                                        std::to_string(x.hi) + "] has a > b");
+          const Node& c = nodes_[nd.lhs];
+          nd.bits = c.bits;
+          const std::uint32_t m = sat_add(x.lo, c.min_letters);
+          // A fresh attempt started at a needs min_letters letters: it fits iff a + m - 1 ≤ b.
+          nd.min_letters = (mode_ == WindowMode::Unbounded || m == kInf || m - 1 <= x.hi) ? m : kInf;
+        } else {
+          const logic::FormulaRef* l = nullptr;
+          const logic::FormulaRef* r = nullptr;
+          if constexpr (std::is_same_v<T, logic::Concatenation>) {
+            nd.kind = Kind::Concat;
+            l = &x.first;
+            r = &x.second;
+          } else {
+            nd.kind = std::is_same_v<T, logic::Conjunction> ? Kind::And : Kind::Or;
+            l = &x.lhs;
+            r = &x.rhs;
+          }
+          nd.lhs = build(**l, propositions, seen);
+          nd.rhs = build(**r, propositions, seen);
+          const Node& a = nodes_[nd.lhs];
+          const Node& b = nodes_[nd.rhs];
+          nd.bits = a.bits;
+          merge_bits(nd.bits, b.bits);
+          if (nd.kind == Kind::Concat)
+            nd.min_letters = sat_add(a.min_letters, b.min_letters);
+          else if (nd.kind == Kind::And)
+            nd.min_letters = std::max(a.min_letters, b.min_letters);
+          else
+            nd.min_letters = std::min(a.min_letters, b.min_letters);
+        }
+      },
+      f.node);
+  const auto id = static_cast<std::uint32_t>(nodes_.size());
+  nodes_.push_back(std::move(nd));
+  seen.emplace_back(&f, id);
+  // The not-yet-started state.
+  Node& me = nodes_[id];
+  std::vector<std::uint32_t> key;
+  switch (me.kind) {
+    case Kind::Hold: key = {sat_add(me.duration, 1)}; break;
+    case Kind::Concat: key = {1, nodes_[me.lhs].fresh}; break;
+    case Kind::And:
+    case Kind::Or: key = {nodes_[me.lhs].fresh, nodes_[me.rhs].fresh}; break;
+    case Kind::Within: key = {0}; break;
+  }
+  me.fresh = intern(id, key, /*fresh=*/true);
+  return id;
+}
+
+std::size_t OnlineMonitor::memory_bytes() const {
+  std::size_t bytes = nodes_.capacity() * sizeof(Node);
+  for (const Node& nd : nodes_)
+    bytes += nd.states.memory_bytes() + (nd.lb.capacity() + nd.memo.capacity()) * 4;
+  return bytes;
+}
+
+std::uint32_t OnlineMonitor::local_letter(const Node& nd, logic::Letter letter) const {
+  std::uint32_t local = 0;
+  for (std::size_t i = 0; i < nd.bits.size(); ++i) local |= ((letter >> nd.bits[i]) & 1u) << i;
+  return local;
+}
+
+std::uint32_t OnlineMonitor::lower_bound(std::uint32_t n,
+                                         std::span<const std::uint32_t> key) const {
+  const Node& nd = nodes_[n];
+  switch (nd.kind) {
+    case Kind::Hold: return nd.min_letters == kInf ? kInf : key[0];
+    case Kind::Concat:
+      return key[0] == 1 ? sat_add(nodes_[nd.lhs].lb[key[1]], nodes_[nd.rhs].min_letters)
+                         : nodes_[nd.rhs].lb[key[1]];
+    case Kind::And: {
+      std::uint32_t r = 0;
+      if (key[0] != kDone) r = std::max(r, nodes_[nd.lhs].lb[key[0]]);
+      if (key[1] != kDone) r = std::max(r, nodes_[nd.rhs].lb[key[1]]);
+      return r;
+    }
+    case Kind::Or: {
+      std::uint32_t r = kInf;
+      if (key[0] != kFailed) r = std::min(r, nodes_[nd.lhs].lb[key[0]]);
+      if (key[1] != kFailed) r = std::min(r, nodes_[nd.rhs].lb[key[1]]);
+      return r;
+    }
+    case Kind::Within: {
+      const Node& c = nodes_[nd.lhs];
+      const std::uint32_t e = key[0];
+      std::uint32_t r = kInf;
+      for (std::size_t i = 1; i < key.size(); ++i) r = std::min(r, c.lb[key[i]]);
+      if (c.min_letters != kInf) {
+        const std::uint32_t start = std::max(nd.lo, e);
+        const std::uint32_t need = sat_add(start - e, c.min_letters);
+        // The attempt started at relative step `start` uses letters start … start+min-1 ≤ b.
+        if (mode_ == WindowMode::Unbounded ||
+            (need != kInf && std::uint64_t{start} + c.min_letters - 1 <= nd.hi))
+          r = std::min(r, need);
+      }
+      return r;
+    }
+  }
+  return kInf;
+}
+
+std::uint32_t OnlineMonitor::intern(std::uint32_t n, std::span<const std::uint32_t> key,
+                                    bool fresh) {
+  const std::uint32_t lb = lower_bound(n, key);
+  if (lb == kInf && !fresh) return kFailed;
+  Node& nd = nodes_[n];
+  const auto [id, inserted] = nd.states.intern(key);
+  if (inserted) {
+    if (++total_states_ > max_states_)
+      throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_states_) +
+                                  " subformula monitor states (DfaOptions::max_monitor_states)",
+                              total_states_);
+    nd.lb.push_back(lb);
+    nd.memo.resize(nd.memo.size() + (std::size_t{1} << nd.bits.size()), kUnknown);
+  }
+  return id;
+}
+
+std::uint32_t OnlineMonitor::step(std::uint32_t n, std::uint32_t state, logic::Letter letter) {
+  const Node& nd = nodes_[n];
+  const std::size_t idx = (std::size_t{state} << nd.bits.size()) + local_letter(nd, letter);
+  if (const std::uint32_t r = nd.memo[idx]; r != kUnknown) return r;
+  const std::uint32_t r = compute(n, state, letter);
+  nodes_[n].memo[idx] = r;  // memo may have grown while computing: index afresh
+  return r;
+}
+
+std::uint32_t OnlineMonitor::compute(std::uint32_t n, std::uint32_t state, logic::Letter letter) {
+  Node& nd = nodes_[n];
+  const auto key = nd.states.get(state);
+  switch (nd.kind) {
+    case Kind::Hold: {
+      bool ok = nd.bit < 0 || logic::holds(letter, static_cast<std::size_t>(nd.bit));
+      if (nd.negated) ok = !ok;
+      if (!ok) return kFailed;
+      if (key[0] == 1) return kDone;
+      const std::uint32_t k[1] = {key[0] - 1};
+      return intern(n, k);
+    }
+    case Kind::Concat: {
+      if (key[0] == 1) {
+        const std::uint32_t r = step(nd.lhs, key[1], letter);
+        if (r == kFailed) return kFailed;
+        // φ2 starts with the next letter, right after φ1's earliest completion.
+        const std::uint32_t k[2] = {r == kDone ? 2u : 1u, r == kDone ? nodes_[nd.rhs].fresh : r};
+        return intern(n, k);
+      }
+      const std::uint32_t r = step(nd.rhs, key[1], letter);
+      if (r == kDone || r == kFailed) return r;
+      const std::uint32_t k[2] = {2, r};
+      return intern(n, k);
+    }
+    case Kind::And: {
+      const std::uint32_t a = key[0] == kDone ? kDone : step(nd.lhs, key[0], letter);
+      if (a == kFailed) return kFailed;
+      const std::uint32_t b = key[1] == kDone ? kDone : step(nd.rhs, key[1], letter);
+      if (b == kFailed) return kFailed;
+      if (a == kDone && b == kDone) return kDone;
+      const std::uint32_t k[2] = {a, b};
+      return intern(n, k);
+    }
+    case Kind::Or: {
+      const std::uint32_t a = key[0] == kFailed ? kFailed : step(nd.lhs, key[0], letter);
+      if (a == kDone) return kDone;
+      const std::uint32_t b = key[1] == kFailed ? kFailed : step(nd.rhs, key[1], letter);
+      if (b == kDone) return kDone;
+      if (a == kFailed && b == kFailed) return kFailed;
+      const std::uint32_t k[2] = {a, b};
+      return intern(n, k);
+    }
+    case Kind::Within: {
+      const std::uint32_t e = key[0];
+      const std::uint32_t child = nd.lhs;
+      const bool bounded = mode_ == WindowMode::Bounded;
+      std::vector<std::uint32_t> next;
+      next.reserve(key.size() + 1);
+      next.push_back(0);  // elapsed, set below
+      for (std::size_t i = 1; i < key.size(); ++i) {
+        const std::uint32_t r = step(child, key[i], letter);
+        if (r == kDone) return kDone;
+        if (r != kFailed) next.push_back(r);
+      }
+      // Every step with e ≥ a starts a new attempt (if it can still fit before b).
+      const std::uint32_t m = nodes_[child].min_letters;
+      if (e >= nd.lo && m != kInf && (!bounded || std::uint64_t{e} + m - 1 <= nd.hi)) {
+        const std::uint32_t r = step(child, nodes_[child].fresh, letter);
+        if (r == kDone) return kDone;
+        if (r != kFailed) next.push_back(r);
+      }
+      std::uint32_t e2 = e + 1;
+      if (bounded) {
+        if (e2 > nd.hi) return kFailed;
+        // Drop attempts that need more letters than the window has left.
+        const std::uint32_t left = nd.hi - e2 + 1;
+        const auto& lb = nodes_[child].lb;
+        next.erase(std::remove_if(next.begin() + 1, next.end(),
+                                  [&](std::uint32_t s) { return lb[s] > left; }),
+                   next.end());
+      } else {
+        e2 = std::min(e2, nd.lo);
+      }
+      next[0] = e2;
+      std::sort(next.begin() + 1, next.end());
+      next.erase(std::unique(next.begin() + 1, next.end()), next.end());
+      // Keep an antichain: only the earliest completion of an attempt matters to the window.
+      if (next.size() > 2) {
+        std::vector<char> drop(next.size(), 0);
+        for (std::size_t i = 1; i < next.size(); ++i) {
+          for (std::size_t j = 1; j < next.size() && !drop[i]; ++j) {
+            if (i == j || drop[j]) continue;
+            if (no_later(child, next[j], next[i]) &&
+                (j < i || !no_later(child, next[i], next[j])))
+              drop[i] = 1;
+          }
+        }
+        std::size_t w = 1;
+        for (std::size_t i = 1; i < next.size(); ++i)
+          if (!drop[i]) next[w++] = next[i];
+        next.resize(w);
+      }
+      return intern(n, next);
+    }
+  }
+  return kFailed;
+}
+
+bool OnlineMonitor::no_later(std::uint32_t n, std::uint32_t x, std::uint32_t y) const {
+  if (x == y) return true;
+  const Node& nd = nodes_[n];
+  const auto kx = nd.states.get(x);
+  const auto ky = nd.states.get(y);
+  switch (nd.kind) {
+    case Kind::Hold: return kx[0] <= ky[0];
+    case Kind::Concat:
+      if (kx[0] != ky[0]) return false;
+      // Phase 1: φ2 starts right after φ1 completes, and an earlier start of φ2 is not always
+      // better, so φ1 must complete at exactly the same step.
+      return kx[0] == 1 ? same_when_completes(nd.lhs, kx[1], ky[1])
+                        : no_later(nd.rhs, kx[1], ky[1]);
+    case Kind::And:
+      for (int i = 0; i < 2; ++i) {
+        const std::uint32_t c = i == 0 ? nd.lhs : nd.rhs;
+        if (kx[i] == kDone) continue;
+        if (ky[i] == kDone || !no_later(c, kx[i], ky[i])) return false;
+      }
+      return true;
+    case Kind::Or:
+      for (int i = 0; i < 2; ++i) {
+        const std::uint32_t c = i == 0 ? nd.lhs : nd.rhs;
+        if (ky[i] == kFailed) continue;
+        if (kx[i] == kFailed || !no_later(c, kx[i], ky[i])) return false;
+      }
+      return true;
+    case Kind::Within: {
+      const std::uint32_t ex = kx[0], ey = ky[0];
+      // x must get a fresh attempt whenever y does and (bounded) not close earlier.
+      const bool ok = mode_ == WindowMode::Bounded ? (ex <= ey && (ex == ey || ex >= nd.lo))
+                                                   : ex >= ey;
+      if (!ok) return false;
+      for (std::size_t j = 1; j < ky.size(); ++j) {
+        bool covered = false;
+        for (std::size_t i = 1; i < kx.size() && !covered; ++i)
+          covered = no_later(nd.lhs, kx[i], ky[j]);
+        if (!covered) return false;
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+bool OnlineMonitor::same_when_completes(std::uint32_t n, std::uint32_t x, std::uint32_t y) const {
+  if (x == y) return true;
+  const Node& nd = nodes_[n];
+  const auto kx = nd.states.get(x);
+  const auto ky = nd.states.get(y);
+  switch (nd.kind) {
+    case Kind::Hold: return false;  // different counts complete at different steps
+    case Kind::Concat:
+      return kx[0] == ky[0] && same_when_completes(kx[0] == 1 ? nd.lhs : nd.rhs, kx[1], ky[1]);
+    case Kind::And:
+      for (int i = 0; i < 2; ++i) {
+        if (kx[i] == ky[i]) continue;
+        if (kx[i] == kDone || ky[i] == kDone ||
+            !same_when_completes(i == 0 ? nd.lhs : nd.rhs, kx[i], ky[i]))
+          return false;
+      }
+      return true;
+    case Kind::Or: return false;
+    case Kind::Within: {
+      // Same live attempts and the same future fresh attempts; x may close later than y.
+      if (kx.size() != ky.size() || !std::equal(kx.begin() + 1, kx.end(), ky.begin() + 1))
+        return false;
+      const std::uint32_t ex = kx[0], ey = ky[0];
+      return mode_ == WindowMode::Bounded && ex <= ey && ex >= nd.lo;
+    }
+  }
+  return false;
+}
+
+std::string OnlineMonitor::describe(std::uint32_t n, std::uint32_t state) const {
+  const Node& nd = nodes_[n];
+  const auto k = nd.states.get(state);
+  std::string s;
+  auto part = [&](std::uint32_t c, std::uint32_t x) {
+    if (x == kDone)
+      s += "done";
+    else if (x == kFailed)
+      s += "failed";
+    else
+      s += describe(c, x);
+  };
+  switch (nd.kind) {
+    case Kind::Hold:
+      s += 'H';
+      s += std::to_string(k[0]);
+      break;
+    case Kind::Concat:
+      s += '(';
+      s += std::to_string(k[0]);
+      s += ':';
+      part(k[0] == 1 ? nd.lhs : nd.rhs, k[1]);
+      s += ')';
+      break;
+    case Kind::And:
+    case Kind::Or:
+      s += '(';
+      part(nd.lhs, k[0]);
+      s += nd.kind == Kind::And ? '&' : '|';
+      part(nd.rhs, k[1]);
+      s += ')';
+      break;
+    case Kind::Within:
+      s += "[e=";
+      s += std::to_string(k[0]);
+      s += ':';
+      for (std::size_t i = 1; i < k.size(); ++i) {
+        if (i > 1) s += ',';
+        s += describe(nd.lhs, k[i]);
+      }
+      s += ']';
+      break;
+  }
+  return s;
+}
+
+}  // namespace twtlkit::automata::detail

@@ -1,0 +1,91 @@
+#pragma once
+// OnlineMonitor: the hash-consed online monitor of a TWTL formula's completion semantics, from
+// which to_dfa / to_relaxed_dfa take their reachable part (see construct.hpp for the state
+// shapes). Internal to the automata module.
+//
+// Every subformula node owns an InternTable of its states (encoded as short vectors of 32-bit
+// words), a lower bound on the letters each state still needs to complete, and a memo of its
+// transition function over *local* letters (the letter projected onto the propositions of the
+// subformula), so a transition of a composite state costs O(number of its parts) once its parts'
+// transitions are known.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "intern_table.hpp"
+#include "twtlkit/logic/formula.hpp"
+#include "twtlkit/logic/letter.hpp"
+
+namespace twtlkit::automata::detail {
+
+/// Results of a step besides a (running) state id.
+inline constexpr std::uint32_t kDone = 0xFFFFFFFEu;    ///< completed at this step
+inline constexpr std::uint32_t kFailed = 0xFFFFFFFDu;  ///< can no longer complete
+inline constexpr std::uint32_t kUnknown = 0xFFFFFFFFu;
+inline constexpr std::uint32_t kInf = 0xFFFFFFFFu;  ///< "never" as a letter count
+
+/// Bounded: windows [a,b] as written (normal DFA). Unbounded: every window read as [a,∞).
+enum class WindowMode { Bounded, Unbounded };
+
+class OnlineMonitor {
+ public:
+  enum class Kind : std::uint8_t { Hold, Concat, And, Or, Within };
+
+  struct Node {
+    Kind kind = Kind::Hold;
+    // Hold
+    std::uint32_t duration = 0;
+    int bit = -1;  ///< proposition bit, -1 for the constant true
+    bool negated = false;
+    // children (Within uses lhs)
+    std::uint32_t lhs = 0, rhs = 0;
+    std::uint32_t lo = 0, hi = 0;
+    std::uint32_t min_letters = 0;  ///< least letters a fresh attempt needs (kInf: never)
+    std::vector<std::uint8_t> bits;  ///< global proposition bits used by the subformula
+    std::uint32_t fresh = 0;         ///< id of the not-yet-started state
+    InternTable states;
+    std::vector<std::uint32_t> lb;    ///< per state: least letters still needed (≥ 1)
+    std::vector<std::uint32_t> memo;  ///< state × local letter → result
+  };
+
+  /// Builds the node graph of `f` (identical subformula objects share a node). Throws
+  /// std::invalid_argument on a Negation node or a proposition missing from `propositions`.
+  OnlineMonitor(const logic::Formula& f, const std::vector<std::string>& propositions,
+                WindowMode mode, std::size_t max_states);
+
+  [[nodiscard]] std::uint32_t root() const { return root_; }
+  [[nodiscard]] const Node& node(std::uint32_t n) const { return nodes_[n]; }
+  [[nodiscard]] std::size_t num_nodes() const { return nodes_.size(); }
+  [[nodiscard]] std::size_t total_states() const { return total_states_; }
+  [[nodiscard]] std::size_t memory_bytes() const;
+  [[nodiscard]] WindowMode mode() const { return mode_; }
+
+  /// δ of subformula `n` from `state` on the (global) letter: a state id, kDone or kFailed.
+  std::uint32_t step(std::uint32_t n, std::uint32_t state, logic::Letter letter);
+
+  /// C_x ≤ C_y on every continuation (completion times, failure = ∞), by structure.
+  [[nodiscard]] bool no_later(std::uint32_t n, std::uint32_t x, std::uint32_t y) const;
+  /// C_y < ∞ ⇒ C_x = C_y on every continuation, by structure (implies no_later).
+  [[nodiscard]] bool same_when_completes(std::uint32_t n, std::uint32_t x, std::uint32_t y) const;
+
+  /// Human-readable rendering of a state (tests, debugging).
+  [[nodiscard]] std::string describe(std::uint32_t n, std::uint32_t state) const;
+
+ private:
+  std::uint32_t build(const logic::Formula& f, const std::vector<std::string>& propositions,
+                      std::vector<std::pair<const logic::Formula*, std::uint32_t>>& seen);
+  std::uint32_t compute(std::uint32_t n, std::uint32_t state, logic::Letter letter);
+  /// Interns a running state; kFailed when it can never complete (lower bound ∞).
+  std::uint32_t intern(std::uint32_t n, std::span<const std::uint32_t> key, bool fresh = false);
+  [[nodiscard]] std::uint32_t lower_bound(std::uint32_t n, std::span<const std::uint32_t> key) const;
+  [[nodiscard]] std::uint32_t local_letter(const Node& nd, logic::Letter letter) const;
+
+  std::vector<Node> nodes_;
+  std::uint32_t root_ = 0;
+  WindowMode mode_;
+  std::size_t max_states_;
+  std::size_t total_states_ = 0;
+};
+
+}  // namespace twtlkit::automata::detail
