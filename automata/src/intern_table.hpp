@@ -48,11 +48,13 @@ class InternTable {
 
   static std::uint64_t hash(std::span<const std::uint32_t> key) {
     std::uint64_t h = 0x243F6A8885A308D3ull ^ key.size();
-    for (const std::uint32_t x : key) {
-      h = (h ^ x) * 0x9E3779B97F4A7C15ull;
-      h ^= h >> 29;
-    }
-    return h;
+    for (const std::uint32_t x : key) h = (h ^ x) * 0x9E3779B97F4A7C15ull;
+    // splitmix64 finalizer: the probe index uses the low bits, so mix the high ones down.
+    h ^= h >> 30;
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 27;
+    h *= 0x94D049BB133111EBull;
+    return h ^ (h >> 31);
   }
   static bool equal(std::span<const std::uint32_t> a, std::span<const std::uint32_t> b) {
     if (a.size() != b.size()) return false;

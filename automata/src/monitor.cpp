@@ -241,8 +241,15 @@ std::uint32_t OnlineMonitor::compute(std::uint32_t n, std::uint32_t state, logic
       const std::uint32_t e = key[0];
       const std::uint32_t child = nd.lhs;
       const bool bounded = mode_ == WindowMode::Bounded;
-      std::vector<std::uint32_t> next;
-      next.reserve(key.size() + 1);
+      // Scratch buffer per recursion depth (no allocation per transition once warmed up).
+      if (depth_ == scratch_.size()) scratch_.emplace_back();
+      std::vector<std::uint32_t>& next = scratch_[depth_];
+      ++depth_;
+      struct Leave {
+        std::size_t& depth;
+        ~Leave() { --depth; }
+      } leave{depth_};
+      next.clear();
       next.push_back(0);  // elapsed, set below
       for (std::size_t i = 1; i < key.size(); ++i) {
         const std::uint32_t r = step(child, key[i], letter);
@@ -273,7 +280,8 @@ std::uint32_t OnlineMonitor::compute(std::uint32_t n, std::uint32_t state, logic
       next.erase(std::unique(next.begin() + 1, next.end()), next.end());
       // Keep an antichain: only the earliest completion of an attempt matters to the window.
       if (next.size() > 2) {
-        std::vector<char> drop(next.size(), 0);
+        std::vector<char>& drop = drop_;
+        drop.assign(next.size(), 0);
         for (std::size_t i = 1; i < next.size(); ++i) {
           for (std::size_t j = 1; j < next.size() && !drop[i]; ++j) {
             if (i == j || drop[j]) continue;

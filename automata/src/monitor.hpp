@@ -10,6 +10,7 @@
 // transitions are known.
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,9 @@ class OnlineMonitor {
   WindowMode mode_;
   std::size_t max_states_;
   std::size_t total_states_ = 0;
+  std::deque<std::vector<std::uint32_t>> scratch_;  ///< per Within depth (deque: stable refs)
+  std::size_t depth_ = 0;
+  std::vector<char> drop_;  ///< used only after all child steps of a Within
 };
 
 }  // namespace twtlkit::automata::detail
