@@ -1,0 +1,44 @@
+#include "twtlkit/mdp/distance.hpp"
+
+namespace twtlkit::mdp {
+
+std::vector<std::uint32_t> distance_to_accepting(const ProductMdp& product) {
+  const std::uint32_t n = product.num_states();
+  // Reversed intended edges in CSR form: for each p', the states p with an intended p -> p'.
+  std::vector<std::uint32_t> begin(std::size_t{n} + 1, 0);
+  for (std::uint32_t ci = 0; ci < product.num_choices(); ++ci) {
+    const ProductChoice c(ci);
+    if (product.absorbing(product.state_of(c))) continue;  // their distance never depends on successors
+    for (ProductState t : product.intended(c)) ++begin[t.index() + 1];
+  }
+  for (std::uint32_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
+  std::vector<std::uint32_t> pred(begin[n]);
+  std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+  for (std::uint32_t ci = 0; ci < product.num_choices(); ++ci) {
+    const ProductChoice c(ci);
+    const ProductState from = product.state_of(c);
+    if (product.absorbing(from)) continue;
+    for (ProductState t : product.intended(c)) pred[fill[t.index()]++] = from.value();
+  }
+  std::vector<std::uint32_t> dist(n, kInfiniteDistance);
+  std::vector<std::uint32_t> queue;
+  queue.reserve(n);
+  for (std::uint32_t p = 0; p < n; ++p)
+    if (product.accepting(ProductState(p))) {
+      dist[p] = 0;
+      queue.push_back(p);
+    }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t t = queue[head];
+    for (std::uint32_t k = begin[t]; k < begin[t + 1]; ++k) {
+      const std::uint32_t from = pred[k];
+      if (dist[from] == kInfiniteDistance) {
+        dist[from] = dist[t] + 1;
+        queue.push_back(from);
+      }
+    }
+  }
+  return dist;
+}
+
+}  // namespace twtlkit::mdp
