@@ -4,7 +4,6 @@ add_executable(twtlkit
   io.cpp
   check_command.cpp
   monitor_command.cpp
-  dfa_command.cpp
 )
 target_include_directories(twtlkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twtlkit PRIVATE

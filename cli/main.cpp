@@ -14,7 +14,6 @@ int main(int argc, char** argv) {
   twtlkit::cli::Context context;
   twtlkit::cli::register_check(app, context);
   twtlkit::cli::register_monitor(app, context);
-  twtlkit::cli::register_dfa(app, context);
 
   try {
     app.parse(argc, argv);
