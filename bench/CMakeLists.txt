@@ -6,3 +6,4 @@ function(twtlkit_bench name)
   target_compile_features(${name} PRIVATE cxx_std_20)
 endfunction()
 # One twtlkit_bench() per module, added as the modules land.
+twtlkit_bench(automata_bench SOURCES automata_bench.cpp DEPS twtlkit::automata twtlkit::logic)
