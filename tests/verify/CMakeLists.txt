@@ -1,0 +1,7 @@
+twtlkit_test(verify_tests
+  SOURCES
+    exact_number_test.cpp
+    interval_model_test.cpp
+    reachability_test.cpp
+    sha256_test.cpp
+  DEPS twtlkit::verify CGAL::CGAL nlohmann_json::nlohmann_json)

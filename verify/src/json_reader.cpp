@@ -1,0 +1,244 @@
+// JSON reading with exact numbers and source offsets (see json_reader.hpp).
+#include "json_reader.hpp"
+
+#include <iterator>
+#include <vector>
+
+namespace twtlkit::verify::detail {
+namespace {
+
+using nlohmann::json;
+
+// An input iterator over the text that publishes how far the lexer has read.
+struct CountingIterator {
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+  const char* p = nullptr;
+  const char* begin = nullptr;
+  std::size_t* position = nullptr;
+  reference operator*() const { return *p; }
+  CountingIterator& operator++() {
+    ++p;
+    if (position) *position = static_cast<std::size_t>(p - begin);
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  friend bool operator==(const CountingIterator& a, const CountingIterator& b) { return a.p == b.p; }
+  friend bool operator!=(const CountingIterator& a, const CountingIterator& b) { return a.p != b.p; }
+};
+
+std::string escape_pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+class Builder : public nlohmann::json_sax<json> {
+ public:
+  Builder(ParsedJson& out, const std::size_t& position, std::string_view text)
+      : out_(out), position_(position), text_(text) {}
+
+  bool null() override { return put(json(nullptr)); }
+  bool boolean(bool v) override { return put(json(v)); }
+  bool number_integer(number_integer_t v) override { return put(number(std::to_string(v))); }
+  bool number_unsigned(number_unsigned_t v) override { return put(number(std::to_string(v))); }
+  bool number_float(number_float_t, const string_t& s) override { return put(number(s)); }
+  bool string(string_t& v) override { return put(json(std::move(v))); }
+  bool binary(binary_t&) override { return put(json(nullptr)); }
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool key(string_t& k) override {
+    key_ = k;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception& e) override {
+    error_position_ = position;
+    error_ = e.what();
+    return false;
+  }
+
+  std::size_t error_position_ = 0;
+  std::string error_;
+
+ private:
+  static json number(const std::string& s) { return json(std::string(1, '\0') + s); }
+
+  static bool number_char(char c) {
+    return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
+  }
+
+  // Offset of the START of the token that just ended. The lexer has read up to position_ (one
+  // character past a number, as it needs a lookahead); step back to the token's first character.
+  std::size_t token_offset() const {
+    if (text_.empty()) return 0;
+    std::size_t p = position_ == 0 ? 0 : position_ - 1;
+    if (p >= text_.size()) p = text_.size() - 1;
+    if (!number_char(text_[p]) && text_[p] != '"' && p > 0 && number_char(text_[p - 1])) --p;
+    if (text_[p] == '"' && p > 0) {
+      // Closing quote of a string: find the opening quote (skipping escaped quotes).
+      std::size_t q = p;
+      while (q > 0) {
+        --q;
+        if (text_[q] != '"') continue;
+        std::size_t backslashes = 0;
+        while (q >= backslashes + 1 && text_[q - backslashes - 1] == '\\') ++backslashes;
+        if (backslashes % 2 == 0) return q;
+      }
+      return p;
+    }
+    while (p > 0 && number_char(text_[p]) && number_char(text_[p - 1])) --p;
+    return p;
+  }
+
+  std::string child_pointer() {
+    if (stack_.empty()) return "";
+    Frame& top = stack_.back();
+    if (top.value->is_array()) return top.pointer + "/" + std::to_string(top.value->size());
+    return top.pointer + "/" + escape_pointer_token(key_);
+  }
+
+  json* insert(json v, const std::string& pointer) {
+    out_.offsets[pointer] = token_offset();
+    if (stack_.empty()) {
+      out_.doc = std::move(v);
+      return &out_.doc;
+    }
+    json& parent = *stack_.back().value;
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      return &parent.back();
+    }
+    parent[key_] = std::move(v);
+    return &parent[key_];
+  }
+
+  bool put(json v) {
+    insert(std::move(v), child_pointer());
+    return true;
+  }
+  bool open(json v) {
+    const std::string pointer = child_pointer();
+    json* where = insert(std::move(v), pointer);
+    stack_.push_back(Frame{where, pointer});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  struct Frame {
+    json* value;
+    std::string pointer;
+  };
+  ParsedJson& out_;
+  const std::size_t& position_;
+  std::string_view text_;
+  std::vector<Frame> stack_;
+  std::string key_;
+};
+
+std::pair<std::uint32_t, std::uint32_t> line_col(std::string_view text, std::size_t offset) {
+  std::uint32_t line = 1, col = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+}  // namespace
+
+std::optional<ParsedJson> parse_json(std::string_view text, const std::string& file,
+                                     logic::Diagnostics& diagnostics) {
+  ParsedJson parsed;
+  std::size_t position = 0;
+  Builder builder(parsed, position, text);
+  CountingIterator first{text.data(), text.data(), &position};
+  CountingIterator last{text.data() + text.size(), text.data(), nullptr};
+  const bool ok = json::sax_parse(first, last, &builder);
+  if (!ok) {
+    const std::size_t off = builder.error_position_ == 0 ? 0 : builder.error_position_ - 1;
+    const auto [line, col] = line_col(text, off);
+    logic::Diagnostic d;
+    d.where = {file, line, col};
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line…".
+    std::string msg = builder.error_;
+    if (const auto colon = msg.find(": "); colon != std::string::npos) msg = msg.substr(colon + 2);
+    d.message = "malformed JSON: " + msg;
+    d.source_line = logic::line_of(text, line);
+    diagnostics.push_back(std::move(d));
+    return std::nullopt;
+  }
+  return parsed;
+}
+
+bool is_number(const json& v) {
+  return v.is_string() && !v.get_ref<const std::string&>().empty() &&
+         v.get_ref<const std::string&>()[0] == '\0';
+}
+
+std::optional<std::string> number_or_string_text(const json& v) {
+  if (!v.is_string()) return std::nullopt;
+  const auto& s = v.get_ref<const std::string&>();
+  if (is_number(v)) return s.substr(1);
+  return s;
+}
+
+std::optional<std::string> string_value(const json& v) {
+  if (!v.is_string() || is_number(v)) return std::nullopt;
+  return v.get<std::string>();
+}
+
+std::optional<std::uint64_t> unsigned_value(const json& v) {
+  if (!is_number(v)) return std::nullopt;
+  const std::string s = v.get_ref<const std::string&>().substr(1);
+  if (s.empty() || s.size() > 18) return std::nullopt;
+  std::uint64_t x = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return std::nullopt;
+    x = x * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  return x;
+}
+
+logic::Diagnostic located(const ParsedJson& parsed, std::string_view text, const std::string& file,
+                          const std::string& pointer, std::string message, std::string expected) {
+  std::string p = pointer;
+  auto it = parsed.offsets.find(p);
+  while (it == parsed.offsets.end() && !p.empty()) {
+    p = p.substr(0, p.rfind('/'));
+    it = parsed.offsets.find(p);
+  }
+  logic::Diagnostic d;
+  d.message = std::move(message);
+  d.expected = std::move(expected);
+  d.where.file = file;
+  if (it != parsed.offsets.end()) {
+    const auto [line, col] = line_col(text, it->second);
+    d.where.line = line;
+    d.where.column = col;
+    d.source_line = logic::line_of(text, line);
+  }
+  return d;
+}
+
+}  // namespace twtlkit::verify::detail

@@ -1,0 +1,45 @@
+#pragma once
+// Private: a JSON reader on nlohmann's SAX interface that keeps every number's source text (so
+// "0.1" is read as 1/10, not as a double) and the byte offset of each value, so that errors in
+// models and certificates can be reported as file:line:col.
+//
+// Numbers become JSON strings whose first character is '\0' followed by the number's text;
+// the helpers below tell them from real strings.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "twtlkit/logic/diagnostic.hpp"
+
+namespace twtlkit::verify::detail {
+
+struct ParsedJson {
+  nlohmann::json doc;
+  /// Byte offset of every object/array/value, keyed by its JSON pointer ("/transitions/3/lower").
+  std::unordered_map<std::string, std::size_t> offsets;
+};
+
+/// Parses `text`; on a syntax error returns nullopt and a located diagnostic.
+std::optional<ParsedJson> parse_json(std::string_view text, const std::string& file,
+                                     logic::Diagnostics& diagnostics);
+
+/// True for a value that was a JSON number in the source.
+bool is_number(const nlohmann::json& v);
+/// The source text of a number, or the content of a string; nullopt for other values.
+std::optional<std::string> number_or_string_text(const nlohmann::json& v);
+/// The content of a real JSON string; nullopt otherwise.
+std::optional<std::string> string_value(const nlohmann::json& v);
+/// A non-negative integer (a number without fraction or exponent); nullopt otherwise.
+std::optional<std::uint64_t> unsigned_value(const nlohmann::json& v);
+
+/// Builds a located diagnostic for the value at `pointer` (falls back to its nearest parent).
+logic::Diagnostic located(const ParsedJson& parsed, std::string_view text, const std::string& file,
+                          const std::string& pointer, std::string message,
+                          std::string expected = {});
+
+}  // namespace twtlkit::verify::detail
