@@ -1,7 +1,9 @@
 // twtlkit check FILE… | -e FORMULA… — parse TWTL specifications and report, per formula, its
-// normalized text, propositions, time bound ‖φ‖ and automaton sizes, or located errors.
+// normalized text, propositions, time bound ‖φ‖ and the sizes of its normal and relaxed DFAs
+// (trimmed and minimized), or located errors.
 // Exit: 0 all formulas good, 1 any specification error, 2 usage error (no input, unreadable file).
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,8 @@
 
 #include "commands.hpp"
 #include "io.hpp"
+#include "twtlkit/automata/algorithms.hpp"
+#include "twtlkit/automata/construct.hpp"
 #include "twtlkit/logic/parse.hpp"
 #include "twtlkit/logic/print.hpp"
 
@@ -28,10 +32,24 @@ struct FormulaReport {
   std::vector<std::string> problems;
 };
 
-// ---- EXTENSION POINT (automata): DFA facts per formula.
-// Adds the normal and relaxed DFA sizes once automata::to_dfa exists; until then it adds nothing,
-// so `check` reports only what the logic module knows.
-void add_automata_facts(FormulaReport& /*report*/) {}
+// ---- automata facts per formula: sizes of the trimmed and of the minimized normal and relaxed
+// DFAs. A construction past its size limit is reported as a problem of that formula.
+void add_automata_facts(FormulaReport& r) {
+  const std::pair<automata::DfaKind, const char*> kinds[] = {
+      {automata::DfaKind::Normal, "dfa"}, {automata::DfaKind::Relaxed, "relaxed_dfa"}};
+  for (const auto& [kind, name] : kinds) {
+    try {
+      const automata::Dfa dfa = automata::to_dfa(*r.formula, kind);
+      const automata::Dfa minimal = automata::minimize(dfa);
+      r.facts.emplace_back(std::string(name) + "_states", dfa.num_states());
+      r.facts.emplace_back(std::string(name) + "_minimal_states", minimal.num_states());
+    } catch (const automata::SizeLimitExceeded& e) {
+      r.problems.push_back(std::string(name) + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      r.problems.push_back(std::string(name) + ": " + e.what());
+    }
+  }
+}
 
 void add_logic_facts(FormulaReport& r) {
   const logic::Formula& f = *r.formula;
@@ -69,6 +87,7 @@ struct CheckOptions {
   std::vector<std::string> files;
   std::vector<std::string> expressions;
   std::string format = "text";
+  bool no_dfa = false;
 };
 
 int run_check(const CheckOptions& options) {
@@ -107,7 +126,7 @@ int run_check(const CheckOptions& options) {
   }
   for (auto& r : reports) {
     add_logic_facts(r);
-    add_automata_facts(r);
+    if (!options.no_dfa) add_automata_facts(r);
   }
 
   bool spec_error = !errors.empty();
@@ -158,6 +177,7 @@ void register_check(CLI::App& app, Context& context) {
   cmd->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
+  cmd->add_flag("--no-dfa", options->no_dfa, "Skip building the DFAs (parse and check only)");
   cmd->callback([options, &context] { context.exit_code = run_check(*options); });
 }
 
