@@ -3,4 +3,5 @@ twtlkit_test(logic_tests
     diagnostic_test.cpp
     monitor_test.cpp
     parse_test.cpp
+    trace_test.cpp
   DEPS twtlkit::logic)

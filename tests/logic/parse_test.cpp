@@ -374,3 +374,67 @@ TEST(SpecFile, EmptyAndCommentOnlyFilesHaveNoEntries) {
 
 }  // namespace
 }  // namespace twtlkit::logic
+
+namespace twtlkit::logic {
+namespace {
+
+// ---- robustness: arbitrary token soup and mutated formulas never crash, and always give either
+// a formula that round-trips or located errors.
+void check_outcome(const std::string& text) {
+  const ParseResult r = parse_formula(text, "fuzz", 1);
+  if (r.formula) {
+    ASSERT_TRUE(r.diagnostics.empty()) << text;
+    const ParseResult again = parse_formula(to_string(*r.formula));
+    ASSERT_TRUE(again.formula) << text << " -> " << to_string(*r.formula);
+    ASSERT_EQ(*again.formula, *r.formula) << text;
+    return;
+  }
+  ASSERT_FALSE(r.diagnostics.empty()) << text;
+  for (const Diagnostic& d : r.diagnostics) {
+    ASSERT_FALSE(d.message.empty()) << text;
+    ASSERT_GE(d.where.line, 1u) << text;
+    ASSERT_GE(d.where.column, 1u) << text;
+    ASSERT_GE(d.length, 1u) << text;
+  }
+}
+
+TEST(ParseFuzz, TokenSoup) {
+  std::mt19937_64 rng(5);
+  const std::string alphabet = "aHbW1!&|*[]()^,0123 9\n#_truefals";
+  for (int i = 0; i < 20000; ++i) {
+    std::string text;
+    const auto n = std::uniform_int_distribution<int>(0, 24)(rng);
+    for (int k = 0; k < n; ++k)
+      text += alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
+    check_outcome(text);
+  }
+}
+
+TEST(ParseFuzz, MutatedValidFormulas) {
+  std::mt19937_64 rng(6);
+  test::RandomFormulaOptions options;
+  options.max_depth = 4;
+  const std::string alphabet = "ab!&|*[]()^,019 ";
+  int rejected = 0;
+  for (int i = 0; i < 5000; ++i) {
+    std::string text = to_string(*test::random_formula(rng, options));
+    const auto pos = std::uniform_int_distribution<std::size_t>(0, text.size())(rng);
+    switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
+      case 0:
+        if (pos < text.size()) text.erase(pos, 1);
+        break;
+      case 1:
+        text.insert(pos, 1, alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)]);
+        break;
+      default:
+        if (pos < text.size())
+          text[pos] = alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
+    }
+    check_outcome(text);
+    if (!parse_formula(text).formula) ++rejected;
+  }
+  EXPECT_GT(rejected, 1000);
+}
+
+}  // namespace
+}  // namespace twtlkit::logic
