@@ -6,4 +6,6 @@ function(twtlkit_bench name)
   target_compile_features(${name} PRIVATE cxx_std_20)
 endfunction()
 # One twtlkit_bench() per module, added as the modules land.
+twtlkit_bench(mdp_bench SOURCES mdp_bench.cpp DEPS twtlkit::mdp)
+target_compile_definitions(mdp_bench PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 twtlkit_bench(automata_bench SOURCES automata_bench.cpp DEPS twtlkit::automata twtlkit::logic)

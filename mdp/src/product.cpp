@@ -34,6 +34,14 @@ ProductMdp ProductAccess::build(const LabeledMdp& mdp, const automata::Dfa& a1, 
     throw std::length_error("product: |S|·|Q| = " + std::to_string(entries) + " exceeds the limit of " +
                             std::to_string(options.max_index_entries) + " (ProductOptions::max_index_entries)");
   std::vector<std::uint32_t> id_of(static_cast<std::size_t>(entries), kUnset);
+  p.mdp_action_.reserve(mdp.num_choices());
+  p.mdp_reward_.reserve(mdp.num_choices());
+  p.mdp_intended_.reserve(mdp.num_choices());
+  for (std::uint32_t c = 0; c < mdp.num_choices(); ++c) {
+    p.mdp_action_.push_back(mdp.action(Choice(c)));
+    p.mdp_reward_.push_back(mdp.reward(Choice(c)));
+    p.mdp_intended_.push_back(static_cast<std::uint32_t>(mdp.intended(Choice(c)).size()));
+  }
 
   const auto key = [&](MdpState s, DfaState q1, DfaState q2) {
     const std::uint64_t q2v = a2 ? (q2.valid() ? q2.value() : a2->num_states()) : 0;
@@ -80,44 +88,39 @@ ProductMdp ProductAccess::build(const LabeledMdp& mdp, const automata::Dfa& a1, 
     const ProductState ps(pi);
     const bool absorbing = p.accepting_[pi] != 0 || ps == p.rejected_;
     if (absorbing) {
-      p.choice_state_.push_back(ps);
       p.choice_mdp_.push_back(Choice::invalid());
-      p.choice_action_.push_back(Action::invalid());
-      p.reward_.push_back(0.0);
       p.successors_.push_back(ps);
-      p.intended_end_.push_back(static_cast<std::uint32_t>(p.successors_.size()));
       p.succ_begin_.push_back(static_cast<std::uint32_t>(p.successors_.size()));
     } else {
       const MdpState s = p.state_mdp_[pi];
       const DfaState q1 = p.state_q1_[pi];
       const DfaState q2 = a2 ? p.state_q2_[pi] : DfaState::invalid();
       for (Choice c = mdp.first_choice(s); c < mdp.end_choice(s); c = Choice(c.value() + 1)) {
-        p.choice_state_.push_back(ps);
         p.choice_mdp_.push_back(c);
-        p.choice_action_.push_back(mdp.action(c));
-        p.reward_.push_back(mdp.reward(c));
-        const auto succ = mdp.successors(c);
-        const std::size_t n_int = mdp.intended(c).size();
-        for (std::size_t k = 0; k < succ.size(); ++k) {
-          p.successors_.push_back(enter(succ[k], q1, q2));
-          if (k + 1 == n_int) p.intended_end_.push_back(static_cast<std::uint32_t>(p.successors_.size()));
-        }
+        for (MdpState t : mdp.successors(c)) p.successors_.push_back(enter(t, q1, q2));
         p.succ_begin_.push_back(static_cast<std::uint32_t>(p.successors_.size()));
       }
     }
     if (p.successors_.size() > std::numeric_limits<std::uint32_t>::max() - 1)
       throw std::length_error("product: more than 2^32 transitions");
-    p.choice_begin_.push_back(static_cast<std::uint32_t>(p.choice_state_.size()));
+    if (p.choice_mdp_.size() > std::numeric_limits<std::uint32_t>::max() - 1)
+      throw std::length_error("product: more than 2^32 choices");
+    p.choice_begin_.push_back(static_cast<std::uint32_t>(p.choice_mdp_.size()));
   }
 
-  // Lookup index for find_state: (key, id) sorted by key, excluding the rejected state.
-  p.index_.reserve(p.state_mdp_.size());
-  for (std::uint32_t pi = 0; pi < p.state_mdp_.size(); ++pi) {
-    if (ProductState(pi) == p.rejected_) continue;
-    p.index_.emplace_back(key(p.state_mdp_[pi], p.state_q1_[pi], a2 ? p.state_q2_[pi] : DfaState::invalid()),
-                          ProductState(pi));
+  // find_state's index: keep the dense table when it costs at most ~4x the sorted pairs.
+  if (!options.force_sorted_index && entries <= 16 * std::uint64_t{p.state_mdp_.size()} + (1u << 16)) {
+    p.dense_index_ = std::move(id_of);
+  } else {
+    id_of = {};
+    p.sorted_index_.reserve(p.state_mdp_.size());
+    for (std::uint32_t pi = 0; pi < p.state_mdp_.size(); ++pi) {
+      if (ProductState(pi) == p.rejected_) continue;
+      p.sorted_index_.emplace_back(
+          key(p.state_mdp_[pi], p.state_q1_[pi], a2 ? p.state_q2_[pi] : DfaState::invalid()), ProductState(pi));
+    }
+    std::sort(p.sorted_index_.begin(), p.sorted_index_.end());
   }
-  std::sort(p.index_.begin(), p.index_.end());
   return p;
 }
 
@@ -128,10 +131,20 @@ ProductState ProductMdp::find_state(MdpState s, DfaState q1, DfaState q2) const 
   if (has_secondary_) q2v = q2.valid() ? q2.value() : q2_count_ - 1;
   if (q2v >= q2_count_) return ProductState::invalid();
   const std::uint64_t k = (std::uint64_t{s.value()} * q1_count_ + q1.value()) * q2_count_ + q2v;
-  auto it = std::lower_bound(index_.begin(), index_.end(), std::make_pair(k, ProductState(0)),
+  if (!dense_index_.empty()) {
+    const std::uint32_t id = dense_index_[static_cast<std::size_t>(k)];
+    return id == kUnset ? ProductState::invalid() : ProductState(id);
+  }
+  auto it = std::lower_bound(sorted_index_.begin(), sorted_index_.end(), std::make_pair(k, ProductState(0)),
                              [](const auto& x, const auto& y) { return x.first < y.first; });
-  if (it == index_.end() || it->first != k) return ProductState::invalid();
+  if (it == sorted_index_.end() || it->first != k) return ProductState::invalid();
   return it->second;
+}
+
+ProductState ProductMdp::state_of(ProductChoice c) const {
+  // choice_begin_ is non-decreasing; the owner is the last state whose first choice is <= c.
+  const auto it = std::upper_bound(choice_begin_.begin(), choice_begin_.end(), c.value());
+  return ProductState(static_cast<std::uint32_t>(it - choice_begin_.begin() - 1));
 }
 
 ProductMdp build_product(const LabeledMdp& mdp, const automata::Dfa& dfa, const ProductOptions& options) {
@@ -166,15 +179,17 @@ std::string to_dot(const ProductMdp& product, const LabeledMdp& mdp, const DotOp
     if (product.accepting(p)) out += ", shape=doublecircle";
     out += "];\n";
   }
-  for (std::uint32_t ci = 0; ci < product.num_choices(); ++ci) {
-    const ProductChoice c(ci);
-    const auto succ = product.successors(c);
-    const std::size_t n_int = product.intended(c).size();
-    const std::string label = product.action(c).valid() ? mdp.action_names()[product.action(c).index()] : "";
-    for (std::size_t k = 0; k < succ.size(); ++k) {
-      if (options.intended_only && k >= n_int) break;
-      out += "  p" + std::to_string(product.state_of(c).value()) + " -> p" + std::to_string(succ[k].value()) +
-             " [label=\"" + label + "\"" + (k < n_int ? "" : ", style=dashed") + "];\n";
+  for (std::uint32_t pi = 0; pi < product.num_states(); ++pi) {
+    const ProductState p(pi);
+    for (ProductChoice c = product.first_choice(p); c < product.end_choice(p); c = ProductChoice(c.value() + 1)) {
+      const auto succ = product.successors(c);
+      const std::size_t n_int = product.intended(c).size();
+      const std::string label = product.action(c).valid() ? mdp.action_names()[product.action(c).index()] : "";
+      for (std::size_t k = 0; k < succ.size(); ++k) {
+        if (options.intended_only && k >= n_int) break;
+        out += "  p" + std::to_string(pi) + " -> p" + std::to_string(succ[k].value()) + " [label=\"" + label +
+               "\"" + (k < n_int ? "" : ", style=dashed") + "];\n";
+      }
     }
   }
   out += "}\n";

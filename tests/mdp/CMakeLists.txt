@@ -9,6 +9,7 @@ twtlkit_test(mdp_tests
   SOURCES
     grid_model_test.cpp
     labeled_mdp_test.cpp
+    paper_products_test.cpp
     product_property_test.cpp
     product_test.cpp
     scenario_yaml_test.cpp

@@ -74,7 +74,9 @@ TEST(ProductProperty, MatchesNaiveConstructionAndFixedPoints) {
     const RandomCase rc = make_case(rng);
     const LabeledMdp& m = rc.mdp;
     const Dfa& A = rc.dfa;
-    const ProductMdp p = build_product(m, A);
+    ProductOptions options;
+    options.force_sorted_index = iter % 2 == 1;  // cover both find_state indexes
+    const ProductMdp p = build_product(m, A, options);
 
     // Naive Def. 4.2 over reachable pairs; (-1,-1) is the rejected sink.
     using Pair = std::pair<int, int>;
@@ -124,10 +126,14 @@ TEST(ProductProperty, MatchesNaiveConstructionAndFixedPoints) {
     // Transitions: each live product choice mirrors its MDP choice, successor by successor.
     for (std::uint32_t i = 0; i < p.num_states(); ++i) {
       const ProductState ps(i);
-      if (p.absorbing(ps)) continue;
+      if (p.absorbing(ps)) {
+        EXPECT_EQ(p.state_of(p.first_choice(ps)), ps);
+        continue;
+      }
       const MdpState s = p.mdp_state(ps);
       ASSERT_EQ(p.end_choice(ps).value() - p.first_choice(ps).value(), m.num_choices(s));
       for (ProductChoice c = p.first_choice(ps); c < p.end_choice(ps); c = ProductChoice(c.value() + 1)) {
+        EXPECT_EQ(p.state_of(c), ps);
         const Choice mc = p.mdp_choice(c);
         ASSERT_EQ(m.state_of(mc), s);
         EXPECT_EQ(p.action(c), m.action(mc));

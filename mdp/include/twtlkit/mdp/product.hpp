@@ -22,8 +22,10 @@
 // order, intended prefix of the same length — so TrueDynamics probabilities index product successors
 // directly (the simulator samples k, then moves to successors(pc)[k]).
 //
-// Complexity: O(reachable product transitions · (1 + log)) time; O(product size) memory plus a
-// visited table of |S|·|Q1|·|Q2| entries (checked against ProductOptions::max_index_entries).
+// Complexity: O(reachable product transitions) time. Memory: 4 bytes per transition, 8 per choice,
+// ~13 per state, plus a visited table of |S|·|Q1|·|Q2| 32-bit entries (checked against
+// ProductOptions::max_index_entries), kept as find_state's index when it is not much larger than
+// the product (else replaced by a sorted index of 16 bytes per state).
 
 #include <cstdint>
 #include <span>
@@ -49,6 +51,8 @@ struct ProductOptions {
   /// Limits; exceeding one throws std::length_error with a clear message.
   std::size_t max_states = std::size_t{1} << 28;
   std::size_t max_index_entries = std::size_t{1} << 30;  ///< |S|·|Q1|·|Q2|
+  /// Always use the sorted find_state index (normally chosen by size); lets tests cover both.
+  bool force_sorted_index = false;
 };
 
 class ProductMdp {
@@ -84,19 +88,28 @@ class ProductMdp {
 
   [[nodiscard]] ProductChoice first_choice(ProductState p) const { return ProductChoice(choice_begin_[p.index()]); }
   [[nodiscard]] ProductChoice end_choice(ProductState p) const { return ProductChoice(choice_begin_[p.index() + 1]); }
-  [[nodiscard]] ProductState state_of(ProductChoice c) const { return choice_state_[c.index()]; }
+  /// The state a choice belongs to. O(log states) (not stored, to keep choices at 8 bytes);
+  /// loops should iterate states and their choices instead.
+  [[nodiscard]] ProductState state_of(ProductChoice c) const;
   /// The MDP choice this product choice copies; invalid() for an absorbing self-loop.
   [[nodiscard]] Choice mdp_choice(ProductChoice c) const { return choice_mdp_[c.index()]; }
   /// The action label (invalid() for an absorbing self-loop).
-  [[nodiscard]] Action action(ProductChoice c) const { return choice_action_[c.index()]; }
+  [[nodiscard]] Action action(ProductChoice c) const {
+    const Choice m = choice_mdp_[c.index()];
+    return m.valid() ? mdp_action_[m.index()] : Action::invalid();
+  }
   /// R⊗(p, a) = R(s, a); 0 for absorbing self-loops.
-  [[nodiscard]] double reward(ProductChoice c) const { return reward_[c.index()]; }
+  [[nodiscard]] double reward(ProductChoice c) const {
+    const Choice m = choice_mdp_[c.index()];
+    return m.valid() ? mdp_reward_[m.index()] : 0.0;
+  }
   [[nodiscard]] std::span<const ProductState> successors(ProductChoice c) const {
     return {successors_.data() + succ_begin_[c.index()], successors_.data() + succ_begin_[c.index() + 1]};
   }
   /// Intended (ε_i-stochastic, Def. 4.3) successors: a non-empty prefix of successors(c).
   [[nodiscard]] std::span<const ProductState> intended(ProductChoice c) const {
-    return {successors_.data() + succ_begin_[c.index()], successors_.data() + intended_end_[c.index()]};
+    const Choice m = choice_mdp_[c.index()];
+    return {successors_.data() + succ_begin_[c.index()], m.valid() ? mdp_intended_[m.index()] : std::size_t{1}};
   }
   [[nodiscard]] std::size_t transition_begin(ProductChoice c) const { return succ_begin_[c.index()]; }
   /// ε_i of the underlying MDP.
@@ -117,16 +130,18 @@ class ProductMdp {
   std::vector<DfaState> state_q2_;
   std::vector<std::uint8_t> accepting_;
   std::vector<ProductState> initial_of_;              // per MDP state
-  std::vector<std::pair<std::uint64_t, ProductState>> index_;  // sorted (key, state) for find_state
+  // find_state's index: the dense visited table (key -> state) when small enough, else the
+  // sorted (key, state) pairs.
+  std::vector<std::uint32_t> dense_index_;
+  std::vector<std::pair<std::uint64_t, ProductState>> sorted_index_;
   std::uint64_t q1_count_ = 0, q2_count_ = 1;
-  std::vector<std::uint32_t> choice_begin_{0};
-  std::vector<ProductState> choice_state_;
-  std::vector<Choice> choice_mdp_;
-  std::vector<Action> choice_action_;
-  std::vector<double> reward_;
-  std::vector<std::uint32_t> succ_begin_{0};
-  std::vector<std::uint32_t> intended_end_;
-  std::vector<ProductState> successors_;
+  std::vector<std::uint32_t> choice_begin_{0};  // per product state + 1
+  std::vector<Choice> choice_mdp_;              // per product choice
+  std::vector<std::uint32_t> succ_begin_{0};    // per product choice + 1
+  std::vector<ProductState> successors_;        // per product transition
+  std::vector<Action> mdp_action_;              // per MDP choice
+  std::vector<double> mdp_reward_;              // per MDP choice
+  std::vector<std::uint32_t> mdp_intended_;     // per MDP choice: number of intended successors
 };
 
 /// P = M × A (Def. 4.2) over reachable states. Throws std::invalid_argument when the DFA uses a
