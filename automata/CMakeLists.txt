@@ -8,6 +8,7 @@ twtlkit_module(automata
     src/algorithms.cpp
     src/export.cpp
     src/dot.cpp
+    src/relaxation.cpp
   DEPS twtlkit::logic
   PRIVATE_DEPS nlohmann_json::nlohmann_json Boost::graph
 )

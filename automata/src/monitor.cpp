@@ -28,8 +28,7 @@ void merge_bits(std::vector<std::uint8_t>& into, const std::vector<std::uint8_t>
 OnlineMonitor::OnlineMonitor(const logic::Formula& f, const std::vector<std::string>& propositions,
                              WindowMode mode, std::size_t max_states)
     : mode_(mode), max_states_(max_states) {
-  std::vector<std::pair<const logic::Formula*, std::uint32_t>> seen;
-  root_ = build(f, propositions, seen);
+  root_ = build(f, propositions, formula_nodes_);
 }
 
 std::uint32_t OnlineMonitor::build(

@@ -10,6 +10,7 @@
 // transitions are known.
 
 #include <cstdint>
+#include <stdexcept>
 #include <deque>
 #include <string>
 #include <vector>
@@ -61,6 +62,12 @@ class OnlineMonitor {
   [[nodiscard]] std::size_t total_states() const { return total_states_; }
   [[nodiscard]] std::size_t memory_bytes() const;
   [[nodiscard]] WindowMode mode() const { return mode_; }
+  /// The node of a subformula object of the formula the monitor was built from.
+  [[nodiscard]] std::uint32_t node_of(const logic::Formula& f) const {
+    for (const auto& [p, id] : formula_nodes_)
+      if (p == &f) return id;
+    throw std::invalid_argument("OnlineMonitor: not a subformula of the monitored formula");
+  }
 
   /// δ of subformula `n` from `state` on the (global) letter: a state id, kDone or kFailed.
   std::uint32_t step(std::uint32_t n, std::uint32_t state, logic::Letter letter);
@@ -87,6 +94,7 @@ class OnlineMonitor {
   WindowMode mode_;
   std::size_t max_states_;
   std::size_t total_states_ = 0;
+  std::vector<std::pair<const logic::Formula*, std::uint32_t>> formula_nodes_;
   std::deque<std::vector<std::uint32_t>> scratch_;  ///< per Within depth (deque: stable refs)
   std::size_t depth_ = 0;
   std::vector<char> drop_;  ///< used only after all child steps of a Within

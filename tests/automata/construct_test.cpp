@@ -10,6 +10,7 @@
 #include "test_util.hpp"
 #include "twtlkit/automata/algorithms.hpp"
 #include "twtlkit/automata/construct.hpp"
+#include "twtlkit/automata/relaxation.hpp"
 #include "twtlkit/logic/monitor.hpp"
 
 namespace twtlkit::automata {
@@ -256,24 +257,8 @@ TEST(Property, DfasMatchTheMonitorOnEveryPrefix) {
   RecordProperty("prefixes", stats.prefixes);
 }
 
-/// True when φ has no disjunction: then satisfaction of φ(τ) is upward closed in τ (a
-/// subformula's completion time does not depend on the relaxation once it completes), so the
-/// relaxed DFA accepts exactly the words satisfying φ(t) for some uniform t.
-bool has_or(const logic::Formula& f) {
-  return std::visit(
-      [](const auto& x) -> bool {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, logic::Disjunction>) return true;
-        else if constexpr (std::is_same_v<T, logic::Conjunction>) return has_or(*x.lhs) || has_or(*x.rhs);
-        else if constexpr (std::is_same_v<T, logic::Concatenation>)
-          return has_or(*x.first) || has_or(*x.second);
-        else if constexpr (std::is_same_v<T, logic::Within>) return has_or(*x.operand);
-        else if constexpr (std::is_same_v<T, logic::Negation>) return has_or(*x.operand);
-        else return false;
-      },
-      f.node);
-}
-
+/// On relaxation-stable formulas (relaxation.hpp) satisfaction of φ(t) is upward closed in t, so
+/// the relaxed DFA accepts exactly the words satisfying φ(t) for some uniform t.
 TEST(Property, RelaxedDfaAcceptsExactlyTheWordsSomeRelaxationSatisfies) {
   std::mt19937_64 rng(7);
   test::RandomFormulaOptions opts;
@@ -281,7 +266,7 @@ TEST(Property, RelaxedDfaAcceptsExactlyTheWordsSomeRelaxationSatisfies) {
   int checked = 0, relaxed_only = 0;
   while (checked < 500) {
     const auto f = test::random_formula(rng, opts);
-    if (has_or(*f)) continue;
+    if (!is_relaxation_stable(*f)) continue;
     const auto props = logic::propositions(*f);
     const Dfa relaxed = to_relaxed_dfa(*f);
     const std::int64_t t0 = logic::min_relaxation(*f);

@@ -56,9 +56,11 @@ class SizeLimitExceeded : public std::runtime_error {
 /// past the limits. The Dfa's formula() text is logic::to_string(φ).
 [[nodiscard]] Dfa to_dfa(const logic::Formula& f, const DfaOptions& options = {});
 
-/// The relaxed DFA of φ: accepts exactly the words that have a prefix satisfying φ(τ) for some
-/// relaxation τ ∈ ℤ^windows (each window [a,b] read as [a, b+τ_i]), i.e. φ with every window read
-/// as [a, ∞). Trimmed, not minimized; same errors as to_dfa.
+/// The relaxed DFA of φ: accepts exactly the words that have a prefix satisfying φ with every
+/// window [a,b] read as [a, ∞) (PyTWTL's "infinity" reading). For relaxation-stable φ
+/// (relaxation.hpp; e.g. the paper's tasks) these are exactly the words satisfying φ(τ) for some
+/// relaxation τ (each window read as [a, b+τ_i]), and relaxation_of_run reads τ* off the run.
+/// Trimmed, not minimized; same errors as to_dfa.
 [[nodiscard]] Dfa to_relaxed_dfa(const logic::Formula& f, const DfaOptions& options = {});
 
 /// Either of the two, by kind.
