@@ -207,17 +207,20 @@ bool satisfies(const Formula& f, const std::vector<std::string>& props,
 
 MonitorResult monitor(const Formula& f, const std::vector<std::string>& props,
                       std::span<const Letter> word) {
-  if (const auto c = earliest_completion(f, props, word))
-    return MonitorResult{Verdict::Satisfied, c};
-  // Started at 0 with relaxation 0, φ completes by ‖φ‖ or never, so ‖φ‖ + 1 positions suffice.
+  // Started at 0 with relaxation 0, φ completes by ‖φ‖ or never, so only the first ‖φ‖ + 1
+  // letters matter (this keeps long traces cheap).
   const std::size_t horizon = static_cast<std::size_t>(time_bound(f)) + 1;
-  const std::size_t length = std::max(word.size(), horizon);
+  const auto relevant = word.first(std::min(word.size(), horizon));
+  if (const auto c = earliest_completion(f, props, relevant))
+    return MonitorResult{Verdict::Satisfied, c};
   {
-    Evaluator ev(props, word, 0, length, {});
+    Evaluator ev(props, relevant, 0, horizon, {});
     if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, std::nullopt};
   }
-  for (std::size_t k = 0; k < word.size(); ++k) {
-    Evaluator ev(props, word, k + 1, length, {});
+  // Once all ‖φ‖ + 1 relevant letters are known the optimistic evaluation is exact, so a word
+  // that long is decided by k = ‖φ‖ at the latest.
+  for (std::size_t k = 0; k < relevant.size(); ++k) {
+    Evaluator ev(props, relevant, k + 1, horizon, {});
     if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, k};
   }
   return MonitorResult{Verdict::Undecided, std::nullopt};
@@ -232,6 +235,54 @@ std::int64_t min_relaxation(const Formula& f) {
   return t;
 }
 
+namespace {
+
+/// Time bound of φ(t): every window's b read as b + t (at least a), so φ(t) started at 0
+/// completes by this step or never.
+std::int64_t relaxed_time_bound(const Formula& f, std::int64_t t) {
+  if (const auto* h = std::get_if<Hold>(&f.node)) return h->duration;
+  if (const auto* x = std::get_if<Conjunction>(&f.node))
+    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
+  if (const auto* x = std::get_if<Disjunction>(&f.node))
+    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
+  if (const auto* x = std::get_if<Concatenation>(&f.node))
+    return relaxed_time_bound(*x->first, t) + relaxed_time_bound(*x->second, t) + 1;
+  if (const auto* x = std::get_if<Within>(&f.node))
+    return std::max<std::int64_t>(x->lo, static_cast<std::int64_t>(x->hi) + t);
+  return relaxed_time_bound(*std::get<Negation>(f.node).operand, t);
+}
+
+bool has_window(const Formula& f) { return !windows(f).empty(); }
+
+/// "Value-stable": if φ(r) started at t completes at c, φ(r') completes at c too for every
+/// r' ≥ r. Holds for holds, ∧ and · of value-stable formulas, and windows over window-free
+/// operands (a larger window only adds later starts and later completions).
+bool value_stable(const Formula& f) {
+  if (std::holds_alternative<Hold>(f.node)) return true;
+  if (const auto* x = std::get_if<Conjunction>(&f.node)) return value_stable(*x->lhs) && value_stable(*x->rhs);
+  if (const auto* x = std::get_if<Concatenation>(&f.node))
+    return value_stable(*x->first) && value_stable(*x->second);
+  if (const auto* x = std::get_if<Within>(&f.node)) return !has_window(*x->operand);
+  return false;  // ∨: a side that did not complete may complete earlier; ¬: unsupported
+}
+
+}  // namespace
+
+bool relaxation_monotone(const Formula& f) {
+  // Completing at r implies completing no later at r' ≥ r: holds for holds, and is kept by ∧, ∨
+  // and windows; a concatenation keeps it when its first part is value-stable (otherwise an
+  // earlier first completion may start the second part where it fails).
+  if (std::holds_alternative<Hold>(f.node)) return true;
+  if (const auto* x = std::get_if<Conjunction>(&f.node))
+    return relaxation_monotone(*x->lhs) && relaxation_monotone(*x->rhs);
+  if (const auto* x = std::get_if<Disjunction>(&f.node))
+    return relaxation_monotone(*x->lhs) && relaxation_monotone(*x->rhs);
+  if (const auto* x = std::get_if<Concatenation>(&f.node))
+    return value_stable(*x->first) && relaxation_monotone(*x->second);
+  if (const auto* x = std::get_if<Within>(&f.node)) return relaxation_monotone(*x->operand);
+  return false;
+}
+
 std::optional<Relaxation> temporal_relaxation(const Formula& f,
                                               const std::vector<std::string>& props,
                                               std::span<const Letter> word) {
@@ -239,18 +290,41 @@ std::optional<Relaxation> temporal_relaxation(const Formula& f,
   // At t ≥ |w| every window started inside the word reaches past its end: φ(t) reads the word
   // exactly as the unbounded relaxation, so larger t need not be tried.
   const std::int64_t highest = std::max(lowest, static_cast<std::int64_t>(word.size()));
-  for (std::int64_t t = lowest; t <= highest; ++t) {
+  auto evaluate_at = [&](std::int64_t t, auto&& use) {
     MonitorOptions options;
     options.relaxation = t;
-    Evaluator ev(props, word, word.size(), word.size(), options);
-    if (ev.completion(f, 0) < 0) continue;
+    const auto bound = static_cast<std::size_t>(relaxed_time_bound(f, t));
+    const auto relevant = word.first(bound < word.size() ? bound + 1 : word.size());
+    Evaluator ev(props, relevant, relevant.size(), relevant.size(), options);
+    return use(ev);
+  };
+  auto holds_at = [&](std::int64_t t) {
+    return evaluate_at(t, [&](Evaluator& ev) { return ev.completion(f, 0) >= 0; });
+  };
+  std::optional<std::int64_t> least;
+  if (relaxation_monotone(f)) {
+    // Upward closed in t: bisect for the least t in [lowest, highest].
+    if (holds_at(highest)) {
+      std::int64_t lo = lowest, hi = highest;  // invariant: holds_at(hi)
+      while (lo < hi) {
+        const std::int64_t mid = lo + (hi - lo) / 2;
+        if (holds_at(mid)) hi = mid;
+        else lo = mid + 1;
+      }
+      least = hi;
+    }
+  } else {
+    for (std::int64_t t = lowest; t <= highest && !least; ++t)
+      if (holds_at(t)) least = t;
+  }
+  if (!least) return std::nullopt;
+  return evaluate_at(*least, [&](Evaluator& ev) {
     Relaxation r;
-    r.max = t;
+    r.max = *least;
     r.per_window.assign(window_count(f), std::nullopt);
     walk_witness(ev, f, 0, 0, r.per_window);
-    return r;
-  }
-  return std::nullopt;
+    return std::optional<Relaxation>(std::move(r));
+  });
 }
 
 }  // namespace twtlkit::logic

@@ -217,6 +217,30 @@ TEST(Relaxation, Figure2Words) {
   EXPECT_EQ(r->per_window, (std::vector<std::optional<std::int64_t>>{std::nullopt, -3}));
 }
 
+TEST(Relaxation, MonotoneFragment) {
+  for (const char* text : {"[H^1 P]^[1,2] * [H^0 D]^[0,2]",
+                           "[H^1 W2]^[0,15] * [H^1 P2]^[0,15] * [H^1 O]^[0,15]",
+                           "[[a]^[0,1] * b]^[0,5]", "(a | b) & [H^1 c]^[0,3]",
+                           "[a * [b]^[0,2]]^[0,9] | c", "([a]^[0,1] & H^2 b) * ([c]^[1,2] | a)"})
+    EXPECT_TRUE(relaxation_monotone(*F(text))) << text;
+  for (const char* text : {"([H^0 a]^[0,0] | H^3 b) * H^0 c", "[b & [!a]^[2,2]]^[3,7] * a",
+                           "[[a]^[0,1]]^[0,3] * b", "(a | b) * c"})
+    EXPECT_FALSE(relaxation_monotone(*F(text))) << text;
+}
+
+TEST(Relaxation, NestedWindowBeforeConcatenationIsNotMonotone) {
+  // Found by random search: relaxing the inner [H^0 !a]^[2,2] lets an attempt of the outer window
+  // that failed at t = 0 complete earlier at t = 1, so the final `a` is looked for too early.
+  const FormulaRef f = F("[H^0 b & [H^0 !a]^[2,2]]^[3,7] * H^0 a");
+  const std::vector<std::string> props{"a", "b"};
+  const Word w{2, 1, 2, 3, 0, 3, 0, 0, 3, 1, 3, 1};
+  MonitorOptions at1;
+  at1.relaxation = 1;
+  EXPECT_TRUE(satisfies(*f, props, w));
+  EXPECT_EQ(earliest_completion(*f, props, w, 0, at1), std::nullopt);
+  EXPECT_FALSE(relaxation_monotone(*f));
+}
+
 TEST(Relaxation, SatisfactionIsNotMonotoneInTheRelaxationInGeneral) {
   // Relaxing [a]^[0,0] lets the disjunction complete at 1 instead of 3, which starts `c` too
   // early. This is why temporal_relaxation scans instead of bisecting.
@@ -385,23 +409,15 @@ TEST(Monitor, VerdictsAgreeWithExhaustiveContinuations) {
   EXPECT_GT(violated_seen, 1000);
 }
 
-bool has_disjunction(const Formula& f) {
-  if (std::holds_alternative<Disjunction>(f.node)) return true;
-  if (const auto* x = std::get_if<Conjunction>(&f.node)) return has_disjunction(*x->lhs) || has_disjunction(*x->rhs);
-  if (const auto* x = std::get_if<Concatenation>(&f.node)) return has_disjunction(*x->first) || has_disjunction(*x->second);
-  if (const auto* x = std::get_if<Within>(&f.node)) return has_disjunction(*x->operand);
-  return false;
-}
-
 TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
   std::mt19937_64 rng(99);
-  test::RandomFormulaOptions options;
-  options.max_depth = 3;
-  options.max_duration = 2;
-  options.max_window = 2;
   const std::vector<std::string> props{"a", "b"};
   int relaxed = 0, late = 0, monotone_checked = 0;
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < 4000; ++i) {
+    test::RandomFormulaOptions options;
+    options.max_depth = 3 + i % 3;
+    options.max_duration = static_cast<Duration>(i % 3);
+    options.max_window = static_cast<Duration>(1 + i % 4);
     const auto f = test::random_formula(rng, options);
     const std::int64_t lowest = min_relaxation(*f);
     const std::size_t nw = windows(*f).size();
@@ -414,7 +430,7 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
       if (unbounded_holds) {
         ASSERT_TRUE(r) << to_string(*f);
       }
-      if (!has_disjunction(*f)) {
+      if (relaxation_monotone(*f)) {
         ASSERT_EQ(r.has_value(), unbounded_holds) << to_string(*f);
       }
       if (!r) {
@@ -430,6 +446,7 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
         o.relaxation = t;
         return earliest_completion(*f, props, w, 0, o).has_value();
       };
+      // τ* is the least satisfying t (an independent linear scan; the library bisects when it may).
       ASSERT_TRUE(at(r->max)) << to_string(*f);
       for (std::int64_t t = lowest; t < r->max; ++t) ASSERT_FALSE(at(t)) << to_string(*f) << " t=" << t;
       std::int64_t worst = std::numeric_limits<std::int64_t>::min();
@@ -441,8 +458,8 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
       if (satisfies(*f, props, w)) {
         ASSERT_LE(r->max, 0) << to_string(*f);
       }
-      if (!has_disjunction(*f)) {
-        // Without `|`, satisfaction is monotone in the relaxation, so τ* characterizes it.
+      if (relaxation_monotone(*f)) {
+        // In the monotone fragment τ* characterizes satisfaction.
         ++monotone_checked;
         ASSERT_EQ(satisfies(*f, props, w), r->max <= 0) << to_string(*f);
         for (std::int64_t t = r->max; t <= static_cast<std::int64_t>(w.size()) + 2; ++t)
@@ -455,7 +472,7 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
   }
   EXPECT_GT(relaxed, 1000);
   EXPECT_GT(late, 100);
-  EXPECT_GT(monotone_checked, 500);
+  EXPECT_GT(monotone_checked, 3000);
 }
 
 }  // namespace

@@ -93,17 +93,25 @@ struct Relaxation {
   std::vector<std::optional<std::int64_t>> per_window;
 };
 
-/// The temporal relaxation of `word` for φ, or nullopt when no φ(t) is satisfied. Found by a
-/// linear scan over t from min_relaxation(φ) up to |w| (from there on φ(t) reads the word exactly
-/// like the unbounded relaxation [a, ∞), so nullopt whenever that fails too); a scan rather than a
-/// bisection because satisfaction is NOT monotone in t in general: a relaxed window can let a
-/// disjunction complete earlier and so start the next part of a concatenation too early (e.g.
-/// ([H^0 a]^[0,0] | H^3 b) * H^0 c on {b},{a,b},{b},{b},{c} holds at t = 0, at no t ≥ 1, and not
-/// unbounded). For formulas without `|` (checked by property test) satisfaction is monotone, so
-/// there "satisfies(φ) ⇔ max ≤ 0", "φ(t) holds for every t ≥ max", "a relaxation exists ⇔ the
-/// unbounded relaxation holds" and max = the largest per-window lateness (when max exceeds
-/// min_relaxation). For every formula: satisfies(φ) ⇒ max ≤ 0, and the unbounded relaxation
-/// holding ⇒ a relaxation exists. Cost: O(|w|) evaluations.
+/// True when satisfaction of φ(t) is upward closed in t for every word (φ(t) holds ⇒ φ(t')
+/// holds for all t' ≥ t): a syntactic sufficient condition — the first operand of every
+/// concatenation is built from holds, ∧, · and windows over window-free operands, without ∨.
+/// All paper formulas (Table 2, Fig. 2) qualify. O(|φ|²) worst case.
+[[nodiscard]] bool relaxation_monotone(const Formula& f);
+
+/// The temporal relaxation of `word` for φ, or nullopt when no φ(t) is satisfied.
+/// Satisfaction is NOT monotone in t in general: a relaxed window can make a subformula complete
+/// earlier and so start the next part of a concatenation too early, e.g.
+///   ([H^0 a]^[0,0] | H^3 b) * H^0 c  on {b},{a,b},{b},{b},{c}: holds at t = 0, at no t ≥ 1;
+///   [H^0 b & [H^0 !a]^[2,2]]^[3,7] * H^0 a also has words that hold at t = 0 and not at 1.
+/// So τ* is found by bisection over [min_relaxation(φ), |w|] when relaxation_monotone(φ), and by
+/// a linear scan otherwise (from t = |w| on, φ(t) reads the word exactly like the unbounded
+/// relaxation [a, ∞)). When relaxation_monotone(φ) (checked by property test):
+/// "satisfies(φ) ⇔ max ≤ 0", "φ(t) holds for every t ≥ max", "a relaxation exists ⇔ the
+/// unbounded relaxation holds", and max = the largest per-window lateness whenever
+/// max > min_relaxation(φ). For every φ: satisfies(φ) ⇒ max ≤ 0, and the unbounded relaxation
+/// holding ⇒ a relaxation exists. Each evaluation reads only the first ‖φ(t)‖ + 1 letters.
+/// Cost: O(log |w|) evaluations when monotone, O(|w|) otherwise.
 [[nodiscard]] std::optional<Relaxation> temporal_relaxation(const Formula& f,
                                                             const std::vector<std::string>& props,
                                                             std::span<const Letter> word);
