@@ -50,8 +50,10 @@ std::vector<Token> lex(std::string_view text) {
   std::size_t i = 0;
   const std::size_t n = text.size();
   while (true) {
-    while (i < n && (is_blank(text[i]) || text[i] == '#')) {
-      if (text[i] == '#') {
+    // Comments: `#` (twtlkit) and `//` (PyTWTL) run to the end of the line.
+    while (i < n && (is_blank(text[i]) || text[i] == '#' ||
+                     (text[i] == '/' && i + 1 < n && text[i + 1] == '/'))) {
+      if (!is_blank(text[i])) {
         while (i < n && text[i] != '\n') ++i;
       } else {
         ++i;
@@ -70,9 +72,10 @@ std::vector<Token> lex(std::string_view text) {
       std::size_t j = i;
       while (j < n && is_name_char(text[j])) ++j;
       const std::string_view word = text.substr(i, j - i);
-      if (word == "true") {
+      // PyTWTL also spells the constants True and False.
+      if (word == "true" || word == "True") {
         t.kind = Tok::True;
-      } else if (word == "false") {
+      } else if (word == "false" || word == "False") {
         t.kind = Tok::False;
       } else if (word == "H") {
         std::size_t k = j;
@@ -493,9 +496,10 @@ SpecFile parse_spec_file(std::string_view text, std::string_view file_name, Pars
     if (end == std::string_view::npos) end = text.size();
     std::string_view content = text.substr(begin, end - begin);
     if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
-    // The formula is the part before '#'; parse it with its columns as in the file.
-    const std::size_t hash = content.find('#');
-    std::string_view formula_text = content.substr(0, hash);
+    // The formula is the part before the comment ('#' or '//'); parse it with its columns as in
+    // the file.
+    const std::size_t comment = std::min(content.find('#'), content.find("//"));
+    std::string_view formula_text = content.substr(0, comment);
     const auto first = formula_text.find_first_not_of(" \t\f\v\r");
     if (first != std::string_view::npos) {
       ParseResult r = parse_formula(formula_text, file_name, line, limits);

@@ -47,6 +47,10 @@ TEST(Parse, Atoms) {
   expect_same("H^4 false", make_hold(4, std::nullopt, true));
   expect_same("H^4 !true", make_hold(4, std::nullopt, true));
   expect_same("H^1 !!q", hold(1, "q"));
+  // PyTWTL's spellings of the constants.
+  expect_same("True", make_true());
+  expect_same("!False", make_true());
+  expect_same("H^2 False", make_hold(2, std::nullopt, true));
 }
 
 TEST(Parse, NamesWithUpperCaseDigitsUnderscoresAndH) {
@@ -60,8 +64,8 @@ TEST(Parse, NamesWithUpperCaseDigitsUnderscoresAndH) {
   expect_same("H^2 H", hold(2, "H"));
   expect_same("aHb & _x_9", make_and(hold(0, "aHb"), hold(0, "_x_9")));
   expect_same("H ^ 2 P_2", hold(2, "P_2"));
-  expect_same("True", hold(0, "True"));
   expect_same("trueish", hold(0, "trueish"));
+  expect_same("Falsey", hold(0, "Falsey"));
 }
 
 TEST(Parse, EveryOperator) {
@@ -94,6 +98,8 @@ TEST(Parse, WhitespaceAndCommentsAnywhere) {
   expect_same("  \t[\nH^1\tP ]^[1,\r\n2]*[H^0 D]^[0,2]  ",
               make_concat(make_within(hold(1, "P"), 1, 2), make_within(hold(0, "D"), 0, 2)));
   expect_same("a & # a comment\n b", make_and(hold(0, "a"), hold(0, "b")));
+  expect_same("a & // PyTWTL's comment\n b // another", make_and(hold(0, "a"), hold(0, "b")));
+  EXPECT_FALSE(parse_formula("a / b").formula);
 }
 
 TEST(Parse, SpansAreByteRanges) {
@@ -345,7 +351,8 @@ TEST(SpecFile, OneFormulaPerLineWithComments) {
       "a & b\r\n"
       "H^1 a b   # bad\n"
       "[a]^[2,1]\n"
-      "c";
+      "c // PyTWTL comment\n"
+      "// whole-line PyTWTL comment\n";
   const SpecFile spec = parse_spec_file(text, "x.twtl");
   ASSERT_EQ(spec.entries.size(), 3u);
   EXPECT_EQ(spec.entries[0].line, 3u);
@@ -354,6 +361,7 @@ TEST(SpecFile, OneFormulaPerLineWithComments) {
   EXPECT_EQ(spec.entries[1].line, 5u);
   EXPECT_EQ(spec.entries[1].text, "a & b");
   EXPECT_EQ(spec.entries[2].line, 8u);
+  EXPECT_EQ(spec.entries[2].text, "c");
   ASSERT_EQ(spec.diagnostics.size(), 2u);
   EXPECT_EQ(spec.diagnostics[0].where.line, 6u);
   EXPECT_EQ(spec.diagnostics[0].where.column, 7u);

@@ -12,12 +12,12 @@
 //              | '[' formula ']' '^' '[' NUMBER ',' NUMBER ']'
 //              | '(' formula ')'
 //              | literal                                   a bare literal s means H^0 s
-//   literal  ::= '!'* ( NAME | 'true' | 'false' )
-//   NAME     ::= [A-Za-z_][A-Za-z0-9_]*  except the keywords `true`, `false`; a name `H` is the
+//   literal  ::= '!'* ( NAME | 'true' | 'false' )          (also `True`, `False`, as in PyTWTL)
+//   NAME     ::= [A-Za-z_][A-Za-z0-9_]*  except the keywords true/True/false/False; a name `H` is the
 //                hold operator only when the next non-blank character is '^' (so `H2o`, `Hx`, `H`
 //                alone are propositions)
-// Whitespace (including newlines) may appear between any two tokens; `#` starts a comment that
-// runs to the end of the line.
+// Whitespace (including newlines) may appear between any two tokens; `#` and `//` (PyTWTL's
+// comment) start a comment that runs to the end of the line.
 //
 // Negation: only atoms may be negated (`!p` = H^0 ¬p, `!true` = false, `!!p` = p, `!H^0 p` =
 // H^0 ¬p). `!φ` of any other φ (`!(a & b)`, `!H^1 a`, `![a]^[0,2]`) is rejected with a message:
@@ -76,7 +76,7 @@ struct SpecFile {
   Diagnostics diagnostics;         ///< errors of the lines that did not, with their line numbers
 };
 
-/// Reads a `.twtl` file: one formula per line; `#` starts a comment (whole-line or trailing);
+/// Reads a `.twtl` file: one formula per line; `#` or `//` starts a comment (whole-line or trailing);
 /// blank and comment-only lines are skipped. Every line is parsed independently, so one bad line
 /// does not hide the errors of the others. O(|text|).
 [[nodiscard]] SpecFile parse_spec_file(std::string_view text, std::string_view file_name,
