@@ -2,6 +2,7 @@
 add_executable(twtlkit
   main.cpp
   io.cpp
+  dfa_command.cpp
   check_command.cpp
   monitor_command.cpp
 )

@@ -12,6 +12,7 @@ struct Context {
 };
 
 // One line per command, added as the commands land:
+void register_dfa(CLI::App& app, Context& context);      // dfa_command.cpp
 void register_check(CLI::App& app, Context& context);    // check_command.cpp
 void register_monitor(CLI::App& app, Context& context);  // monitor_command.cpp
 
