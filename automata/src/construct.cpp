@@ -32,7 +32,7 @@ Dfa build(const logic::Formula& f, DfaKind kind, const DfaOptions& options) {
                                   " DFA states (DfaOptions::max_states)",
                               q + 1);
     for (Letter l = 0; l < letters; ++l) {
-      const std::uint32_t r = monitor.step(root, q, l);
+      const std::uint32_t r = monitor.step_once(root, q, l);
       raw.push_back(r == detail::kDone ? kAccept : r);
     }
   }

@@ -71,6 +71,11 @@ class OnlineMonitor {
 
   /// δ of subformula `n` from `state` on the (global) letter: a state id, kDone or kFailed.
   std::uint32_t step(std::uint32_t n, std::uint32_t state, logic::Letter letter);
+  /// The same without memoising the result: for the root, whose transitions the DFA construction
+  /// asks for exactly once each.
+  std::uint32_t step_once(std::uint32_t n, std::uint32_t state, logic::Letter letter) {
+    return compute(n, state, letter);
+  }
 
   /// C_x ≤ C_y on every continuation (completion times, failure = ∞), by structure.
   [[nodiscard]] bool no_later(std::uint32_t n, std::uint32_t x, std::uint32_t y) const;
