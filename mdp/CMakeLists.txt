@@ -4,6 +4,7 @@ twtlkit_module(mdp
     src/distance.cpp
     src/grid_model.cpp
     src/labeled_mdp.cpp
+    src/large_allocator.cpp
     src/pi_eps.cpp
     src/product.cpp
     src/scenario.cpp

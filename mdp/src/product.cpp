@@ -33,7 +33,7 @@ ProductMdp ProductAccess::build(const LabeledMdp& mdp, const automata::Dfa& a1, 
   if (entries > options.max_index_entries)
     throw std::length_error("product: |S|·|Q| = " + std::to_string(entries) + " exceeds the limit of " +
                             std::to_string(options.max_index_entries) + " (ProductOptions::max_index_entries)");
-  std::vector<std::uint32_t> id_of(static_cast<std::size_t>(entries), kUnset);
+  ProductMdp::Big<std::uint32_t> id_of(static_cast<std::size_t>(entries), kUnset);
   p.mdp_action_.reserve(mdp.num_choices());
   p.mdp_reward_.reserve(mdp.num_choices());
   p.mdp_intended_.reserve(mdp.num_choices());

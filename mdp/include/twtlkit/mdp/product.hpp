@@ -34,6 +34,7 @@
 
 #include "twtlkit/automata/dfa.hpp"
 #include "twtlkit/logic/strong_id.hpp"
+#include "twtlkit/mdp/detail/large_allocator.hpp"
 #include "twtlkit/mdp/labeled_mdp.hpp"
 
 namespace twtlkit::mdp {
@@ -119,26 +120,29 @@ class ProductMdp {
  private:
   friend struct ProductAccess;
   ProductMdp() = default;
+  // The large arrays use huge-page-advised blocks (see detail/large_allocator.hpp).
+  template <class T>
+  using Big = std::vector<T, detail::LargeAllocator<T>>;
 
   bool has_secondary_ = false;
   automata::DfaKind primary_kind_ = automata::DfaKind::Normal;
   double epsilon_estimate_ = 0.0;
   std::uint32_t num_accepting_ = 0;
   ProductState rejected_ = ProductState::invalid();
-  std::vector<MdpState> state_mdp_;
-  std::vector<DfaState> state_q1_;
-  std::vector<DfaState> state_q2_;
-  std::vector<std::uint8_t> accepting_;
+  Big<MdpState> state_mdp_;
+  Big<DfaState> state_q1_;
+  Big<DfaState> state_q2_;
+  Big<std::uint8_t> accepting_;
   std::vector<ProductState> initial_of_;              // per MDP state
   // find_state's index: the dense visited table (key -> state) when small enough, else the
   // sorted (key, state) pairs.
-  std::vector<std::uint32_t> dense_index_;
+  Big<std::uint32_t> dense_index_;
   std::vector<std::pair<std::uint64_t, ProductState>> sorted_index_;
   std::uint64_t q1_count_ = 0, q2_count_ = 1;
-  std::vector<std::uint32_t> choice_begin_{0};  // per product state + 1
-  std::vector<Choice> choice_mdp_;              // per product choice
-  std::vector<std::uint32_t> succ_begin_{0};    // per product choice + 1
-  std::vector<ProductState> successors_;        // per product transition
+  Big<std::uint32_t> choice_begin_{0};  // per product state + 1
+  Big<Choice> choice_mdp_;              // per product choice
+  Big<std::uint32_t> succ_begin_{0};    // per product choice + 1
+  Big<ProductState> successors_;        // per product transition
   std::vector<Action> mdp_action_;              // per MDP choice
   std::vector<double> mdp_reward_;              // per MDP choice
   std::vector<std::uint32_t> mdp_intended_;     // per MDP choice: number of intended successors
