@@ -9,6 +9,15 @@ namespace twtlkit::logic {
 
 namespace {
 
+/// Relaxations beyond ±2^32 read every word (shorter than 2^32 letters) like ±2^32 do — all
+/// windows reach past the end, or all are empty — so clamping keeps the 64-bit bound arithmetic
+/// (at most 10^5 nodes) free of overflow.
+MonitorOptions clamped(MonitorOptions o) {
+  constexpr std::int64_t kLimit = std::int64_t{1} << 32;
+  o.relaxation = std::clamp(o.relaxation, -kLimit, kLimit);
+  return o;
+}
+
 /// Memoized evaluation of "earliest completion of node started at t" over a word of `length`
 /// positions, of which the first `known` are the given letters and the rest are unknown
 /// (every literal true there: the optimistic reading monitor() uses to decide violations).
@@ -16,7 +25,7 @@ class Evaluator {
  public:
   Evaluator(const std::vector<std::string>& props, std::span<const Letter> word, std::size_t known,
             std::size_t length, MonitorOptions options)
-      : word_(word), known_(known), length_(length), options_(options) {
+      : word_(word), known_(known), length_(length), options_(clamped(options)) {
     for (std::size_t i = 0; i < props.size(); ++i) bits_.emplace(props[i], i);
   }
 
@@ -116,6 +125,21 @@ class Evaluator {
   std::unordered_map<const Formula*, std::vector<std::int64_t>> memo_;
 };
 
+/// Time bound of φ(t): every window's b read as b + t (at least a), so φ(t) started at 0
+/// completes by this step or never.
+std::int64_t relaxed_time_bound(const Formula& f, std::int64_t t) {
+  if (const auto* h = std::get_if<Hold>(&f.node)) return h->duration;
+  if (const auto* x = std::get_if<Conjunction>(&f.node))
+    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
+  if (const auto* x = std::get_if<Disjunction>(&f.node))
+    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
+  if (const auto* x = std::get_if<Concatenation>(&f.node))
+    return relaxed_time_bound(*x->first, t) + relaxed_time_bound(*x->second, t) + 1;
+  if (const auto* x = std::get_if<Within>(&f.node))
+    return std::max<std::int64_t>(x->lo, static_cast<std::int64_t>(x->hi) + t);
+  return relaxed_time_bound(*std::get<Negation>(f.node).operand, t);
+}
+
 std::optional<std::size_t> to_optional(std::int64_t c) {
   if (c < 0) return std::nullopt;
   return static_cast<std::size_t>(c);
@@ -196,7 +220,14 @@ std::optional<std::size_t> earliest_completion(const Formula& f,
                                                const std::vector<std::string>& props,
                                                std::span<const Letter> word, std::size_t start,
                                                const MonitorOptions& options) {
-  Evaluator ev(props, word, word.size(), word.size(), options);
+  // φ(t) started at `start` completes by start + ‖φ(t)‖ or never: later letters are irrelevant.
+  std::size_t length = word.size();
+  if (!options.unbounded) {
+    const auto bound = static_cast<std::uint64_t>(relaxed_time_bound(f, clamped(options).relaxation));
+    if (start < length && bound < length - start) length = start + static_cast<std::size_t>(bound) + 1;
+  }
+  const auto relevant = word.first(length);
+  Evaluator ev(props, relevant, relevant.size(), relevant.size(), options);
   return to_optional(ev.completion(f, start));
 }
 
@@ -236,21 +267,6 @@ std::int64_t min_relaxation(const Formula& f) {
 }
 
 namespace {
-
-/// Time bound of φ(t): every window's b read as b + t (at least a), so φ(t) started at 0
-/// completes by this step or never.
-std::int64_t relaxed_time_bound(const Formula& f, std::int64_t t) {
-  if (const auto* h = std::get_if<Hold>(&f.node)) return h->duration;
-  if (const auto* x = std::get_if<Conjunction>(&f.node))
-    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
-  if (const auto* x = std::get_if<Disjunction>(&f.node))
-    return std::max(relaxed_time_bound(*x->lhs, t), relaxed_time_bound(*x->rhs, t));
-  if (const auto* x = std::get_if<Concatenation>(&f.node))
-    return relaxed_time_bound(*x->first, t) + relaxed_time_bound(*x->second, t) + 1;
-  if (const auto* x = std::get_if<Within>(&f.node))
-    return std::max<std::int64_t>(x->lo, static_cast<std::int64_t>(x->hi) + t);
-  return relaxed_time_bound(*std::get<Negation>(f.node).operand, t);
-}
 
 bool has_window(const Formula& f) { return !windows(f).empty(); }
 

@@ -179,6 +179,27 @@ TEST(Monitor, OnlineVerdicts) {
   EXPECT_TRUE(monitor_violation_is_exact(*F("a & !b * H^2 a")));
 }
 
+TEST(Monitor, ExtremeRelaxationsDoNotOverflow) {
+  const FormulaRef f = F("[a]^[0,2] * [b]^[1,3]");
+  const std::vector<std::string> props{"a", "b"};
+  const Word w = W(props, {"", "a", "", "", "", "", "", "", "", "", "b"});
+  MonitorOptions huge, tiny;
+  huge.relaxation = std::numeric_limits<std::int64_t>::max();
+  tiny.relaxation = std::numeric_limits<std::int64_t>::min();
+  EXPECT_EQ(earliest_completion(*f, props, w, 0, huge), 10u);
+  EXPECT_EQ(earliest_completion(*f, props, w, 0, tiny), std::nullopt);
+  // a at 1, so [b]^[1,3] starts at 2 and needs its deadline 2 + 3 + t to reach b at 10.
+  MonitorOptions at;
+  at.relaxation = 5;
+  EXPECT_EQ(earliest_completion(*f, props, w, 0, at), 10u);
+  at.relaxation = 4;
+  EXPECT_EQ(earliest_completion(*f, props, w, 0, at), std::nullopt);
+  const auto r = temporal_relaxation(*f, props, w);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->max, 5);
+  EXPECT_EQ(r->per_window, (std::vector<std::optional<std::int64_t>>{-1, 5}));
+}
+
 TEST(Monitor, RejectsGeneralNegationAndUnknownPropositions) {
   const auto f = make_not(make_hold(1, std::string("a")));
   const std::vector<std::string> props{"a"};
