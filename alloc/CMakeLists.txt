@@ -1,2 +1,15 @@
-# alloc: see include/twtlkit/alloc/ (no sources yet)
-twtlkit_module(alloc DEPS twtlkit::verify)
+# alloc: the allocation problem (3)/(4) — instance I/O, Ipopt / Cbc / spatial B&B solvers, exact checks,
+# certificates and their audit. Heavy headers (Ipopt, Cbc/Clp, CGAL) stay inside alloc/src/*.cpp.
+twtlkit_module(alloc
+  SOURCES
+    src/problem.cpp
+    src/instance_io.cpp
+    src/exact.cpp
+    src/solve.cpp
+    src/ipopt.cpp
+    src/cbc.cpp
+    src/global.cpp
+    src/generate.cpp
+  DEPS twtlkit::verify
+  PRIVATE_DEPS PkgConfig::IPOPT PkgConfig::CBC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+)

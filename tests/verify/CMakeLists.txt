@@ -1,5 +1,6 @@
 twtlkit_test(verify_tests
   SOURCES
+    confidence_test.cpp
     exact_number_test.cpp
     interval_model_test.cpp
     reachability_test.cpp

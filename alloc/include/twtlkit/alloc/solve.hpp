@@ -1,0 +1,120 @@
+#pragma once
+// Solvers for the allocation problem (3) with lower bounds, constraint (4) (paper §4.1):
+//
+//   max Σ_i Σ_k P[i][k]·V[i][k]   s.t.  1 − Π_i (1 − P[i][k]·L[i][k]) ≥ P_k  (k = 1..K),
+//                                       Σ_k P[i][k] = 1,  P[i][k] ≥ 0.
+//
+// Modes:
+//  * Stochastic (the paper's): a local optimum by Ipopt (interior point, exact first and second
+//    derivatives) on the log form Σ_i log(1 − P·L) ≤ log(1 − P_k) − margin. Not proven optimal.
+//  * Deterministic: P ∈ {0, 1}; the 0–1 program Σ_i x·(−log(1 − L)) ≥ −log(1 − P_k), one task per
+//    robot, solved to proven optimality by Cbc (COIN-OR branch and cut over Clp LPs).
+//  * Global: spatial branch and bound; each −log(1 − L·x) is convex, so its chord on a box over-
+//    estimates it, making an LP relaxation (Clp) whose optimum bounds the true optimum from above;
+//    incumbents from Ipopt. Reports objective, upper bound and gap.
+//
+// Every reported allocation is EXACTLY feasible: entries are dyadic doubles (grid 2^-40), rows sum to 1
+// in rationals and (4) holds in exact rational arithmetic (CGAL) with the exact input decimals; the
+// solvers use a small safety margin and a repair step, and a point that fails the exact check is never
+// reported as feasible. Infeasible instances (Assumption 2 fails) report which tasks cannot be met.
+//
+// Thread safety: all Ipopt solves in the process are serialized by one global mutex (MUMPS in
+// Ipopt 3.11 is not thread-safe); the other code is reentrant.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twtlkit/alloc/problem.hpp"
+
+namespace twtlkit::alloc {
+
+enum class Mode { Stochastic, Deterministic, Global };
+enum class SolveStatus {
+  Optimal,     ///< proven optimal (deterministic; global within the requested gap)
+  Feasible,    ///< exactly feasible, optimality not proven (stochastic local optimum; global at a limit)
+  Infeasible,  ///< proven infeasible (see InfeasibilityReport)
+  Unknown      ///< no feasible point found and infeasibility not proven (time limit / solver failure)
+};
+
+[[nodiscard]] const char* to_string(Mode mode);
+[[nodiscard]] const char* to_string(SolveStatus status);
+
+struct SolveOptions {
+  Mode mode = Mode::Stochastic;
+  double gap = 1e-6;            ///< global: stop when (upper − objective) ≤ gap·max(1, |upper|)
+  double time_limit = 60.0;     ///< seconds (global and deterministic; Ipopt has its own cap too)
+  double safety_margin = 1e-9;  ///< subtracted from log(1 − P_k) in the float models
+  std::optional<Allocation> warm_start;  ///< stochastic/global: start Ipopt from this point
+  int max_iterations = 3000;    ///< Ipopt iteration cap
+};
+
+struct InfeasibilityReport {
+  /// 1 − Π_i (1 − L[i][k]) for every task: the highest probability task k can reach with every robot
+  /// on it (alone).
+  std::vector<double> max_probability;
+  /// Tasks whose threshold exceeds max_probability (checked exactly); each alone is unreachable.
+  std::vector<TaskId> unreachable;
+  /// True when every task is reachable alone but not all together (proven by branch and bound).
+  bool jointly_infeasible = false;
+};
+
+struct AllocationResult {
+  SolveStatus status = SolveStatus::Unknown;
+  Mode mode = Mode::Stochastic;
+  Allocation allocation;                 ///< set iff status is Optimal or Feasible
+  double objective = 0.0;                ///< Σ P·V of `allocation` (float)
+  std::optional<double> upper_bound;     ///< proven bound on the optimum (global, deterministic)
+  std::optional<double> gap;             ///< (upper − objective) / max(1, |upper|)
+  std::vector<double> task_probability;  ///< 1 − Π_i (1 − P·L) per task (float, for display)
+  /// Exact margin 1 − Π(1 − P·L) − P_k per task, rounded DOWN to a double (a guaranteed lower bound;
+  /// ≥ 0 iff (4) holds, since the exact margin's rounding down of a value ≥ 0 is ≥ 0).
+  std::vector<double> task_margin;
+  bool exactly_verified = false;         ///< (3c), (3d) and (4) checked in rationals
+  InfeasibilityReport infeasibility;
+  double solve_seconds = 0.0;
+  std::uint64_t nodes = 0;               ///< branch-and-bound nodes (global/deterministic)
+  std::string message;                   ///< one line on how the answer was obtained
+};
+
+/// Solves problem (3)/(4) in options.mode. Never throws on infeasible or hard inputs (reports them);
+/// throws std::invalid_argument when validate(problem) fails.
+/// Cost: stochastic O(Ipopt iterations · N·K); deterministic/global exponential in the worst case,
+/// bounded by options.time_limit.
+[[nodiscard]] AllocationResult solve_allocation(const AllocationProblem& problem, const SolveOptions& options);
+
+/// Result of the exact feasibility check of an allocation (rationals, CGAL).
+struct ExactCheck {
+  bool rows_ok = false;                  ///< (3c) every row sums to exactly 1 and (3d) entries ≥ 0
+  bool constraints_ok = false;           ///< (4) for every task
+  std::vector<double> margin;            ///< exact margin per task, rounded down
+  std::optional<TaskId> first_violated;  ///< first task violating (4)
+};
+[[nodiscard]] ExactCheck check_allocation_exact(const AllocationProblem& problem, const Allocation& allocation);
+
+/// 1 − Π_i (1 − L[i][k]) per task and the tasks (exactly) below their threshold. O(N·K) exact.
+[[nodiscard]] InfeasibilityReport single_task_reachability(const AllocationProblem& problem);
+
+/// Objective Σ P·V (float).
+[[nodiscard]] double objective_value(const AllocationProblem& problem, const Allocation& allocation);
+
+/// Re-planning (paper Remark 3). `failed` robots drop out (their rows become the virtual task);
+/// `committed` robots keep their current rows. The remaining robots are re-allocated by solving
+/// problem (3) on them with residual thresholds P'_k = 1 − (1 − P_k)/Π_{committed}(1 − P·L) (exact),
+/// so that the combined allocation satisfies (4) again; tasks already met by committed robots become
+/// vacuous. The result is checked exactly on the full problem (failed rows set to the virtual task).
+struct ReplanRequest {
+  std::vector<RobotId> failed;
+  std::vector<RobotId> committed;
+};
+struct ReplanResult {
+  AllocationResult result;            ///< allocation over ALL robots of the original problem
+  std::vector<TaskId> affected_tasks; ///< tasks whose (4) the failures broke
+  std::vector<RobotId> reallocated;   ///< robots whose rows were re-optimized
+};
+[[nodiscard]] ReplanResult replan(const AllocationProblem& problem, const Allocation& current,
+                                  const ReplanRequest& request, const SolveOptions& options);
+
+}  // namespace twtlkit::alloc

@@ -1,0 +1,82 @@
+// Deterministic mode back end: the 0–1 program after the log transform, solved by Cbc (COIN-OR branch
+// and cut) over Clp. Why Cbc rather than an own branch and bound: it is a maintained Debian package
+// with strong cuts, presolve and heuristics; the cover rows are knapsack constraints for which its
+// cut generators are made. The exactness of the final answer is checked outside (solve.cpp).
+#include <CbcModel.hpp>
+#include <CoinPackedMatrix.hpp>
+#include <OsiClpSolverInterface.hpp>
+
+#include <cmath>
+
+#include "solvers.hpp"
+
+namespace twtlkit::alloc::detail {
+
+MilpOutcome cbc_solve(const AllocationProblem& problem, const std::vector<double>& b, double time_limit) {
+  MilpOutcome out;
+  const std::size_t n = problem.num_robots(), k_count = problem.num_tasks(), cols = k_count + 1;
+  const int num_cols = static_cast<int>(n * cols);
+  CoinPackedMatrix matrix(false, 0, 0);  // row-ordered
+  matrix.setDimensions(0, num_cols);
+  std::vector<double> row_lo, row_hi;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<int> idx(cols);
+    std::vector<double> val(cols, 1.0);
+    for (std::size_t k = 0; k < cols; ++k) idx[k] = static_cast<int>(i * cols + k);
+    matrix.appendRow(static_cast<int>(cols), idx.data(), val.data());
+    row_lo.push_back(1.0);
+    row_hi.push_back(1.0);
+  }
+  for (std::size_t k = 0; k < k_count; ++k) {
+    if (!(b[k] > 0)) continue;  // vacuous task
+    std::vector<int> idx;
+    std::vector<double> val;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double l = problem.l(i, k);
+      if (l <= 0) continue;
+      // w = −log(1 − L); capped at b + 1 (one robot with w ≥ b meets the task alone), so L = 1 is finite.
+      const double w = l >= 1.0 ? b[k] + 1.0 : std::min(-std::log1p(-l), b[k] + 1.0);
+      idx.push_back(static_cast<int>(i * cols + k));
+      val.push_back(w);
+    }
+    matrix.appendRow(static_cast<int>(idx.size()), idx.data(), val.data());
+    row_lo.push_back(b[k]);
+    row_hi.push_back(COIN_DBL_MAX);
+  }
+  std::vector<double> col_lo(static_cast<std::size_t>(num_cols), 0.0), col_hi(static_cast<std::size_t>(num_cols), 1.0);
+  std::vector<double> obj(static_cast<std::size_t>(num_cols));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < cols; ++k) obj[i * cols + k] = -problem.v(i, k);  // Cbc minimizes
+
+  OsiClpSolverInterface solver;
+  solver.messageHandler()->setLogLevel(0);
+  solver.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
+  for (int j = 0; j < num_cols; ++j) solver.setInteger(j);
+  CbcModel model(solver);
+  model.setLogLevel(0);
+  model.messageHandler()->setLogLevel(0);
+  model.solver()->messageHandler()->setLogLevel(0);
+  model.setMaximumSeconds(std::max(0.01, time_limit));
+  model.setAllowableGap(1e-9);
+  model.setAllowableFractionGap(1e-12);
+  model.setAllowablePercentageGap(1e-10);
+  model.branchAndBound();
+  out.nodes = static_cast<std::uint64_t>(model.getNodeCount());
+  if (model.isProvenInfeasible()) {
+    out.status = MilpOutcome::Status::Infeasible;
+    return out;
+  }
+  if (model.bestSolution() == nullptr) {
+    out.status = model.isProvenOptimal() ? MilpOutcome::Status::Infeasible : MilpOutcome::Status::Limit;
+    return out;
+  }
+  const double* sol = model.bestSolution();
+  out.x.assign(sol, sol + num_cols);
+  for (double& v : out.x) v = v > 0.5 ? 1.0 : 0.0;
+  out.objective = -model.getObjValue();
+  out.bound = -model.getBestPossibleObjValue();
+  out.status = model.isProvenOptimal() ? MilpOutcome::Status::Optimal : MilpOutcome::Status::Limit;
+  return out;
+}
+
+}  // namespace twtlkit::alloc::detail

@@ -1,0 +1,48 @@
+#pragma once
+// Private exact-arithmetic helpers of alloc (CGAL::Exact_rational). Only alloc/src/*.cpp include this.
+// The audit path (audit.cpp) uses these parsers but none of the solver code.
+
+#include <CGAL/Exact_rational.h>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "twtlkit/alloc/problem.hpp"
+
+namespace twtlkit::alloc::detail {
+
+using Q = CGAL::Exact_rational;
+
+/// Decimal text ("0.95", "1e-3", "-2") or "p/q"; nullopt when malformed or absurdly long.
+[[nodiscard]] std::optional<Q> parse_q(std::string_view text);
+
+/// Human-readable exact text: a terminating decimal when the expansion has at most 80 digits, else "p/q".
+[[nodiscard]] std::string q_text(const Q& q);
+
+/// The exact value of a double (every finite double is a rational).
+[[nodiscard]] inline Q q_of(double v) { return Q(v); }
+
+/// Nearest double (round to nearest is not guaranteed; within one ulp).
+[[nodiscard]] double to_double(const Q& q);
+
+/// Exact (4) for one task: 1 − Π_i (1 − P[i][k]·L[i][k]) − P_k, with L and P_k exact.
+/// Products skip robots with P[i][k] = 0. O(N) rational multiplications.
+[[nodiscard]] Q exact_task_margin(const std::vector<Q>& l_column, const std::vector<Q>& p_column,
+                                  const Q& threshold);
+
+/// Cached exact values of a problem's lower bounds (column-major per task) and thresholds.
+struct ExactProblem {
+  std::vector<std::vector<Q>> l;  ///< l[k][i]
+  std::vector<Q> threshold;       ///< threshold[k]
+};
+[[nodiscard]] ExactProblem exact_problem(const AllocationProblem& problem);
+
+/// Exact margins of (4) for every task of `allocation` (task k, column k).
+[[nodiscard]] std::vector<Q> exact_margins(const ExactProblem& exact, const Allocation& allocation);
+
+/// True iff every row of `allocation` sums to exactly 1 and every entry is ≥ 0 (in rationals).
+[[nodiscard]] bool exact_rows_ok(const Allocation& allocation);
+
+}  // namespace twtlkit::alloc::detail

@@ -1,0 +1,7 @@
+# The allocation problem (3)/(4): instances, the three solver modes against brute force, certificates,
+# audit (with single-field mutations), re-planning.
+twtlkit_test(alloc_tests
+  SOURCES
+    alloc_instance_test.cpp
+    alloc_solve_test.cpp
+  DEPS twtlkit::alloc nlohmann_json::nlohmann_json)
