@@ -257,8 +257,9 @@ TEST(Property, DfasMatchTheMonitorOnEveryPrefix) {
   RecordProperty("prefixes", stats.prefixes);
 }
 
-/// On relaxation-stable formulas (relaxation.hpp) satisfaction of φ(t) is upward closed in t, so
-/// the relaxed DFA accepts exactly the words satisfying φ(t) for some uniform t.
+/// Where satisfaction of φ(t) is upward closed in t (logic::relaxation_monotone, a wider fragment
+/// than relaxation.hpp's relaxation-stable one), the relaxed DFA accepts exactly the words
+/// satisfying φ(t) for some uniform t, found here by scanning t with the monitor.
 TEST(Property, RelaxedDfaAcceptsExactlyTheWordsSomeRelaxationSatisfies) {
   std::mt19937_64 rng(7);
   test::RandomFormulaOptions opts;
@@ -266,7 +267,7 @@ TEST(Property, RelaxedDfaAcceptsExactlyTheWordsSomeRelaxationSatisfies) {
   int checked = 0, relaxed_only = 0;
   while (checked < 500) {
     const auto f = test::random_formula(rng, opts);
-    if (!is_relaxation_stable(*f)) continue;
+    if (!logic::relaxation_monotone(*f)) continue;
     const auto props = logic::propositions(*f);
     const Dfa relaxed = to_relaxed_dfa(*f);
     const std::int64_t t0 = logic::min_relaxation(*f);

@@ -57,9 +57,10 @@ class SizeLimitExceeded : public std::runtime_error {
 [[nodiscard]] Dfa to_dfa(const logic::Formula& f, const DfaOptions& options = {});
 
 /// The relaxed DFA of φ: accepts exactly the words that have a prefix satisfying φ with every
-/// window [a,b] read as [a, ∞) (PyTWTL's "infinity" reading). For relaxation-stable φ
-/// (relaxation.hpp; e.g. the paper's tasks) these are exactly the words satisfying φ(τ) for some
-/// relaxation τ (each window read as [a, b+τ_i]), and relaxation_of_run reads τ* off the run.
+/// window [a,b] read as [a, ∞) (PyTWTL's "infinity" reading). When satisfaction is upward closed
+/// in the relaxation (logic::relaxation_monotone; e.g. the paper's tasks) these are exactly the
+/// words satisfying φ(t) for some relaxation t; for the relaxation-stable φ of relaxation.hpp,
+/// relaxation_of_run reads τ* off the run.
 /// Trimmed, not minimized; same errors as to_dfa.
 [[nodiscard]] Dfa to_relaxed_dfa(const logic::Formula& f, const DfaOptions& options = {});
 
