@@ -43,6 +43,24 @@ void BM_PaperProduct(benchmark::State& state) {
     states = p.num_states();
     transitions = p.num_transitions();
   }
+  if (kind == 2) {
+    // How often the relaxed π^ε, run on the pair product, picks the same action as the normal π^ε
+    // at the corresponding (s, q1) state (non-absorbing pair states).
+    const mdp::ProductMdp pn = mdp::build_product(g.mdp, normal);
+    const mdp::ProductMdp pr = mdp::build_product(g.mdp, relaxed);
+    const mdp::ProductMdp pair = mdp::build_product(g.mdp, normal, relaxed);
+    const mdp::Policy pi_n = mdp::pi_eps_policy(pn);
+    const mdp::Policy pi_t = mdp::policy_from_secondary(pair, pr, mdp::pi_eps_policy(pr));
+    std::size_t live = 0, same = 0;
+    for (std::uint32_t i = 0; i < pair.num_states(); ++i) {
+      const mdp::ProductState x(i);
+      if (pair.absorbing(x)) continue;
+      ++live;
+      const mdp::ProductState y = pn.find_state(pair.mdp_state(x), pair.dfa_state(x));
+      same += pn.action(pi_n.at(y)) == pair.action(pi_t.at(x));
+    }
+    state.counters["same_action_frac"] = static_cast<double>(same) / static_cast<double>(live);
+  }
   state.SetLabel(sc.robot_types[ti].name + " " + sc.tasks[k].name +
                  (kind == 0 ? " normal" : kind == 1 ? " relaxed" : " pair"));
   state.counters["mdp_states"] = g.mdp.num_states();

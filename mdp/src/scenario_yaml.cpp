@@ -155,7 +155,9 @@ struct Token {
 
 }  // namespace
 
-ScenarioReadResult read_scenario(std::string_view text, std::string file) {
+namespace {
+
+ScenarioReadResult read_scenario_impl(std::string_view text, std::string file) {
   Reader rd{std::move(file), text, {}};
   ScenarioReadResult result;
   YAML::Node root;
@@ -563,6 +565,28 @@ ScenarioReadResult read_scenario(std::string_view text, std::string file) {
   result.diagnostics = std::move(rd.diags);
   if (!logic::has_errors(result.diagnostics)) result.scenario = std::move(sc);
   return result;
+}
+
+}  // namespace
+
+ScenarioReadResult read_scenario(std::string_view text, std::string file) {
+  try {
+    return read_scenario_impl(text, file);
+  } catch (const YAML::Exception& e) {
+    // Every access above is checked first; this is a last line of defence so that a yaml-cpp
+    // corner case still ends as a located diagnostic rather than an exception.
+    ScenarioReadResult r;
+    logic::Diagnostic d;
+    d.where.file = file;
+    if (e.mark.line >= 0) {
+      d.where.line = static_cast<std::uint32_t>(e.mark.line) + 1;
+      d.where.column = static_cast<std::uint32_t>(std::max(e.mark.column, 0)) + 1;
+      d.source_line = logic::line_of(text, d.where.line);
+    }
+    d.message = "malformed scenario: " + e.msg;
+    r.diagnostics.push_back(std::move(d));
+    return r;
+  }
 }
 
 ScenarioReadResult read_scenario_file(const std::string& path) {

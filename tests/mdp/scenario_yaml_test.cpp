@@ -2,6 +2,10 @@
 // their messages and locations.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+#include <random>
+
 #include "twtlkit/mdp/grid_model.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
 
@@ -185,6 +189,40 @@ TEST(ScenarioYaml, BadInputsAreLocated) {
       EXPECT_EQ(d.where.column, c.column) << logic::render(r.diagnostics);
     }
   }
+}
+
+// Seeded mutations of the paper scenario (deleted, duplicated or replaced bytes): the reader never
+// throws, and it returns a scenario exactly when it reports no error.
+TEST(ScenarioYaml, MutatedInputsNeverCrash) {
+  const auto orig = read_scenario_file(std::string(TWTLKIT_SOURCE_DIR) + "/specs/paper-case1.yaml");
+  ASSERT_TRUE(orig.scenario);
+  std::ifstream in(std::string(TWTLKIT_SOURCE_DIR) + "/specs/paper-case1.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::mt19937 rng(7);
+  const std::string alphabet = " \n\t:-[]{},#\"'.~v^<>gS1OP2W0123456789aAzZ!&|*";
+  int rejected = 0;
+  for (int i = 0; i < 400; ++i) {
+    std::string t = text;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % t.size();
+      switch (rng() % 3) {
+        case 0: t.erase(at, 1 + rng() % 8); break;
+        case 1: t.insert(at, t.substr(rng() % t.size(), 1 + rng() % 12)); break;
+        default: t[at] = alphabet[rng() % alphabet.size()]; break;
+      }
+    }
+    ScenarioReadResult r;
+    ASSERT_NO_THROW(r = read_scenario(t, "mut.yaml")) << t;
+    EXPECT_EQ(r.scenario.has_value(), !logic::has_errors(r.diagnostics));
+    for (const auto& d : r.diagnostics) EXPECT_FALSE(d.message.empty());
+    rejected += !r.scenario;
+    if (r.scenario)  // an accepted scenario is consistent enough to build every robot type's model
+      for (std::size_t ti = 0; ti < r.scenario->robot_types.size(); ++ti) {
+        EXPECT_NO_THROW((void)build_grid_model(*r.scenario, ti)) << t;
+      }
+  }
+  EXPECT_GT(rejected, 100);  // most mutations break something, and are reported
 }
 
 TEST(ScenarioYaml, MissingFileIsADiagnostic) {

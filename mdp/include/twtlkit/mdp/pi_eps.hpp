@@ -6,6 +6,17 @@
 // choice has D_min = ∞ gets its lowest-index action too (for grids: the first enabled move in the
 // order N NE E SE S SW W NW Stay); absorbing states get their self-loop.
 // O(product choices + transitions).
+//
+// Normal vs relaxed DFA (issue 3). π^ε may be computed on M × A_normal or on the much smaller
+// M × A_relaxed (Table 2: 91 vs 7 DFA states; on the paper grid 1.5–2.2 k vs 166–184 product
+// states, ~1.8 ms vs ~35 µs to build the product and π^ε, see bench/mdp_bench.cpp). What they
+// certify differs: the relaxed DFA ignores deadlines (every window read as [a, ∞)), so a bound
+// computed on M × A_relaxed would bound the probability of satisfying SOME relaxation φ(τ), not φ.
+// The exact task is always judged on the normal DFA: run the relaxed policy on the pair product
+// M × A_normal × A_relaxed (build_product(mdp, normal, relaxed) + policy_from_secondary) and
+// evaluate the bound there. The pair product has exactly as many reachable states as
+// M × A_normal on the paper scenario, so the relaxed DFA saves only the policy computation; the
+// two policies agree on 71–81 % of the live states (mdp_bench's same_action_frac counter).
 
 #include <vector>
 
