@@ -19,7 +19,7 @@ Dfa build(const logic::Formula& f, DfaKind kind, const DfaOptions& options) {
   detail::OnlineMonitor monitor(
       f, props,
       kind == DfaKind::Normal ? detail::WindowMode::Bounded : detail::WindowMode::Unbounded,
-      options.max_monitor_states);
+      options.max_monitor_states, options.max_table_entries);
   const std::uint32_t root = monitor.root();
   const std::uint32_t letters = 1u << props.size();
   // DFA state i is monitor state i of the root (all of them are reachable: root states arise only
@@ -31,6 +31,11 @@ Dfa build(const logic::Formula& f, DfaKind kind, const DfaOptions& options) {
       throw SizeLimitExceeded("to_dfa: more than " + std::to_string(options.max_states) +
                                   " DFA states (DfaOptions::max_states)",
                               q + 1);
+    if ((std::size_t{q} + 2) * letters > options.max_table_entries)
+      throw SizeLimitExceeded("to_dfa: the transition table would exceed " +
+                                  std::to_string(options.max_table_entries) +
+                                  " entries (DfaOptions::max_table_entries)",
+                              (std::size_t{q} + 2) * letters);
     for (Letter l = 0; l < letters; ++l) {
       const std::uint32_t r = monitor.step_once(root, q, l);
       raw.push_back(r == detail::kDone ? kAccept : r);

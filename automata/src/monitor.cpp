@@ -26,8 +26,9 @@ void merge_bits(std::vector<std::uint8_t>& into, const std::vector<std::uint8_t>
 }  // namespace
 
 OnlineMonitor::OnlineMonitor(const logic::Formula& f, const std::vector<std::string>& propositions,
-                             WindowMode mode, std::size_t max_states)
-    : mode_(mode), max_states_(max_states) {
+                             WindowMode mode, std::size_t max_states,
+                             std::size_t max_memo_entries)
+    : mode_(mode), max_states_(max_states), max_memo_entries_(max_memo_entries) {
   root_ = build(f, propositions, formula_nodes_);
 }
 
@@ -178,6 +179,11 @@ std::uint32_t OnlineMonitor::intern(std::uint32_t n, std::span<const std::uint32
       throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_states_) +
                                   " subformula monitor states (DfaOptions::max_monitor_states)",
                               total_states_);
+    memo_entries_ += std::size_t{1} << nd.bits.size();
+    if (memo_entries_ > max_memo_entries_)
+      throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_memo_entries_) +
+                                  " memoised subformula transitions (DfaOptions::max_table_entries)",
+                              memo_entries_);
     nd.lb.push_back(lb);
     nd.memo.resize(nd.memo.size() + (std::size_t{1} << nd.bits.size()), kUnknown);
   }

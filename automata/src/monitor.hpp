@@ -54,7 +54,7 @@ class OnlineMonitor {
   /// Builds the node graph of `f` (identical subformula objects share a node). Throws
   /// std::invalid_argument on a Negation node or a proposition missing from `propositions`.
   OnlineMonitor(const logic::Formula& f, const std::vector<std::string>& propositions,
-                WindowMode mode, std::size_t max_states);
+                WindowMode mode, std::size_t max_states, std::size_t max_memo_entries);
 
   [[nodiscard]] std::uint32_t root() const { return root_; }
   [[nodiscard]] const Node& node(std::uint32_t n) const { return nodes_[n]; }
@@ -99,6 +99,8 @@ class OnlineMonitor {
   WindowMode mode_;
   std::size_t max_states_;
   std::size_t total_states_ = 0;
+  std::size_t max_memo_entries_;
+  std::size_t memo_entries_ = 0;
   std::vector<std::pair<const logic::Formula*, std::uint32_t>> formula_nodes_;
   std::deque<std::vector<std::uint32_t>> scratch_;  ///< per Within depth (deque: stable refs)
   std::size_t depth_ = 0;

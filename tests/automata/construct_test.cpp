@@ -170,6 +170,8 @@ TEST(NormalDfa, SizeLimitIsReported) {
     EXPECT_NE(std::string(e.what()).find("max_states"), std::string::npos);
   }
   EXPECT_THROW((void)to_dfa(*f, DfaOptions{.max_monitor_states = 20}), SizeLimitExceeded);
+  EXPECT_THROW((void)to_dfa(*f, DfaOptions{.max_table_entries = 100}), SizeLimitExceeded);
+  EXPECT_NO_THROW((void)to_dfa(*f, DfaOptions{.max_states = 500}));
 }
 
 /// Family (a) of issue 2: PyTWTL's DFA has 6n+1 states, and so has ours before minimization. The
