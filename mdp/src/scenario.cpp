@@ -60,6 +60,14 @@ double cell_reward(const Scenario& scenario, const RobotType& type, Cell c) {
   return total;
 }
 
-std::string to_string(Cell c) { return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")"; }
+std::string to_string(Cell c) {
+  // Appending (rather than "(" + std::to_string(...)) avoids GCC 12's false -Wrestrict positive.
+  std::string out(1, '(');
+  out += std::to_string(c.row);
+  out += ',';
+  out += std::to_string(c.col);
+  out += ')';
+  return out;
+}
 
 }  // namespace twtlkit::mdp
