@@ -124,7 +124,7 @@ int run_monitor(const MonitorCommandOptions& options) {
     } else if (m.verdict == logic::Verdict::Violated) {
       std::cout << " before the first step (unsatisfiable)";
     } else {
-      std::cout << " after " << trace.word.size() << " steps";
+      std::cout << " after " << trace.word.size() << (trace.word.size() == 1 ? " step" : " steps");
     }
     std::cout << '\n';
     if (relaxation) {
@@ -137,7 +137,7 @@ int run_monitor(const MonitorCommandOptions& options) {
           std::cout << "not used\n";
       }
     } else {
-      std::cout << "  relaxation: none (not satisfied even with unbounded windows)\n";
+      std::cout << "  relaxation: none (the trace satisfies no temporal relaxation of the formula)\n";
     }
   }
   if (options.format == "json") std::cout << results.dump(2) << '\n';
