@@ -29,14 +29,16 @@ OnlineMonitor::OnlineMonitor(const logic::Formula& f, const std::vector<std::str
                              WindowMode mode, std::size_t max_states,
                              std::size_t max_memo_entries)
     : mode_(mode), max_states_(max_states), max_memo_entries_(max_memo_entries) {
-  root_ = build(f, propositions, formula_nodes_);
+  root_ = build(f, propositions, 1);
 }
 
-std::uint32_t OnlineMonitor::build(
-    const logic::Formula& f, const std::vector<std::string>& propositions,
-    std::vector<std::pair<const logic::Formula*, std::uint32_t>>& seen) {
-  for (const auto& [p, id] : seen)
-    if (p == &f) return id;
+std::uint32_t OnlineMonitor::build(const logic::Formula& f,
+                                   const std::vector<std::string>& propositions,
+                                   std::size_t depth) {
+  if (const auto it = formula_nodes_.find(&f); it != formula_nodes_.end()) return it->second;
+  if (depth > kMaxDepth)
+    throw std::invalid_argument("to_dfa: the formula is nested deeper than " +
+                                std::to_string(kMaxDepth) + " levels");
   Node nd;
   std::visit(
       [&](const auto& x) {
@@ -61,7 +63,7 @@ std::uint32_t OnlineMonitor::build(
               "rewrite the formula without it");
         } else if constexpr (std::is_same_v<T, logic::Within>) {
           nd.kind = Kind::Within;
-          nd.lhs = build(*x.operand, propositions, seen);
+          nd.lhs = build(*x.operand, propositions, depth + 1);
           nd.lo = x.lo;
           nd.hi = x.hi;
           if (x.lo > x.hi)
@@ -72,27 +74,36 @@ std::uint32_t OnlineMonitor::build(
           const std::uint32_t m = sat_add(x.lo, c.min_letters);
           // A fresh attempt started at a needs min_letters letters: it fits iff a + m - 1 ≤ b.
           nd.min_letters = (mode_ == WindowMode::Unbounded || m == kInf || m - 1 <= x.hi) ? m : kInf;
-        } else {
-          const logic::FormulaRef* l = nullptr;
-          const logic::FormulaRef* r = nullptr;
-          if constexpr (std::is_same_v<T, logic::Concatenation>) {
-            nd.kind = Kind::Concat;
-            l = &x.first;
-            r = &x.second;
-          } else {
-            nd.kind = std::is_same_v<T, logic::Conjunction> ? Kind::And : Kind::Or;
-            l = &x.lhs;
-            r = &x.rhs;
+        } else if constexpr (std::is_same_v<T, logic::Concatenation>) {
+          // Concatenation is associative, so a chain φ1 · φ2 · … · φk becomes one node with k
+          // phases; nested binary nodes would carry every earlier phase's states at each level
+          // (quadratic in k).
+          nd.kind = Kind::Concat;
+          std::vector<const logic::Formula*> todo{&f};
+          while (!todo.empty()) {
+            const logic::Formula* g = todo.back();
+            todo.pop_back();
+            if (const auto* cat = std::get_if<logic::Concatenation>(&g->node)) {
+              todo.push_back(cat->second.get());
+              todo.push_back(cat->first.get());
+            } else {
+              nd.parts.push_back(build(*g, propositions, depth + 1));
+            }
           }
-          nd.lhs = build(**l, propositions, seen);
-          nd.rhs = build(**r, propositions, seen);
+          nd.rest_min.assign(nd.parts.size(), 0);
+          for (std::size_t i = nd.parts.size() - 1; i > 0; --i)
+            nd.rest_min[i - 1] = sat_add(nd.rest_min[i], nodes_[nd.parts[i]].min_letters);
+          nd.min_letters = sat_add(nodes_[nd.parts[0]].min_letters, nd.rest_min[0]);
+          for (const std::uint32_t p : nd.parts) merge_bits(nd.bits, nodes_[p].bits);
+        } else {
+          nd.kind = std::is_same_v<T, logic::Conjunction> ? Kind::And : Kind::Or;
+          nd.lhs = build(*x.lhs, propositions, depth + 1);
+          nd.rhs = build(*x.rhs, propositions, depth + 1);
           const Node& a = nodes_[nd.lhs];
           const Node& b = nodes_[nd.rhs];
           nd.bits = a.bits;
           merge_bits(nd.bits, b.bits);
-          if (nd.kind == Kind::Concat)
-            nd.min_letters = sat_add(a.min_letters, b.min_letters);
-          else if (nd.kind == Kind::And)
+          if (nd.kind == Kind::And)
             nd.min_letters = std::max(a.min_letters, b.min_letters);
           else
             nd.min_letters = std::min(a.min_letters, b.min_letters);
@@ -101,13 +112,13 @@ std::uint32_t OnlineMonitor::build(
       f.node);
   const auto id = static_cast<std::uint32_t>(nodes_.size());
   nodes_.push_back(std::move(nd));
-  seen.emplace_back(&f, id);
+  formula_nodes_.emplace(&f, id);
   // The not-yet-started state.
   Node& me = nodes_[id];
   std::vector<std::uint32_t> key;
   switch (me.kind) {
     case Kind::Hold: key = {sat_add(me.duration, 1)}; break;
-    case Kind::Concat: key = {1, nodes_[me.lhs].fresh}; break;
+    case Kind::Concat: key = {0, nodes_[me.parts[0]].fresh}; break;
     case Kind::And:
     case Kind::Or: key = {nodes_[me.lhs].fresh, nodes_[me.rhs].fresh}; break;
     case Kind::Within: key = {0}; break;
@@ -134,9 +145,7 @@ std::uint32_t OnlineMonitor::lower_bound(std::uint32_t n,
   const Node& nd = nodes_[n];
   switch (nd.kind) {
     case Kind::Hold: return nd.min_letters == kInf ? kInf : key[0];
-    case Kind::Concat:
-      return key[0] == 1 ? sat_add(nodes_[nd.lhs].lb[key[1]], nodes_[nd.rhs].min_letters)
-                         : nodes_[nd.rhs].lb[key[1]];
+    case Kind::Concat: return sat_add(nodes_[nd.parts[key[0]]].lb[key[1]], nd.rest_min[key[0]]);
     case Kind::And: {
       std::uint32_t r = 0;
       if (key[0] != kDone) r = std::max(r, nodes_[nd.lhs].lb[key[0]]);
@@ -212,16 +221,16 @@ std::uint32_t OnlineMonitor::compute(std::uint32_t n, std::uint32_t state, logic
       return intern(n, k);
     }
     case Kind::Concat: {
-      if (key[0] == 1) {
-        const std::uint32_t r = step(nd.lhs, key[1], letter);
-        if (r == kFailed) return kFailed;
-        // φ2 starts with the next letter, right after φ1's earliest completion.
-        const std::uint32_t k[2] = {r == kDone ? 2u : 1u, r == kDone ? nodes_[nd.rhs].fresh : r};
+      const std::uint32_t phase = key[0];
+      const std::uint32_t r = step(nd.parts[phase], key[1], letter);
+      if (r == kFailed) return kFailed;
+      if (r != kDone) {
+        const std::uint32_t k[2] = {phase, r};
         return intern(n, k);
       }
-      const std::uint32_t r = step(nd.rhs, key[1], letter);
-      if (r == kDone || r == kFailed) return r;
-      const std::uint32_t k[2] = {2, r};
+      if (phase + 1 == nd.parts.size()) return kDone;
+      // The next part starts with the next letter, right after this one's earliest completion.
+      const std::uint32_t k[2] = {phase + 1, nodes_[nd.parts[phase + 1]].fresh};
       return intern(n, k);
     }
     case Kind::And: {
@@ -315,10 +324,10 @@ bool OnlineMonitor::no_later(std::uint32_t n, std::uint32_t x, std::uint32_t y) 
     case Kind::Hold: return kx[0] <= ky[0];
     case Kind::Concat:
       if (kx[0] != ky[0]) return false;
-      // Phase 1: φ2 starts right after φ1 completes, and an earlier start of φ2 is not always
-      // better, so φ1 must complete at exactly the same step.
-      return kx[0] == 1 ? same_when_completes(nd.lhs, kx[1], ky[1])
-                        : no_later(nd.rhs, kx[1], ky[1]);
+      // Before the last phase: the next part starts right after this one completes, and an
+      // earlier start of it is not always better, so this part must complete at the same step.
+      return kx[0] + 1 < nd.parts.size() ? same_when_completes(nd.parts[kx[0]], kx[1], ky[1])
+                                         : no_later(nd.parts[kx[0]], kx[1], ky[1]);
     case Kind::And:
       for (int i = 0; i < 2; ++i) {
         const std::uint32_t c = i == 0 ? nd.lhs : nd.rhs;
@@ -359,7 +368,7 @@ bool OnlineMonitor::same_when_completes(std::uint32_t n, std::uint32_t x, std::u
   switch (nd.kind) {
     case Kind::Hold: return false;  // different counts complete at different steps
     case Kind::Concat:
-      return kx[0] == ky[0] && same_when_completes(kx[0] == 1 ? nd.lhs : nd.rhs, kx[1], ky[1]);
+      return kx[0] == ky[0] && same_when_completes(nd.parts[kx[0]], kx[1], ky[1]);
     case Kind::And:
       for (int i = 0; i < 2; ++i) {
         if (kx[i] == ky[i]) continue;
@@ -401,7 +410,7 @@ std::string OnlineMonitor::describe(std::uint32_t n, std::uint32_t state) const 
       s += '(';
       s += std::to_string(k[0]);
       s += ':';
-      part(k[0] == 1 ? nd.lhs : nd.rhs, k[1]);
+      part(nd.parts[k[0]], k[1]);
       s += ')';
       break;
     case Kind::And:

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <deque>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "intern_table.hpp"
@@ -40,8 +41,10 @@ class OnlineMonitor {
     std::uint32_t duration = 0;
     int bit = -1;  ///< proposition bit, -1 for the constant true
     bool negated = false;
-    // children (Within uses lhs)
+    // children: And/Or lhs, rhs; Within lhs; Concat the parts of a flattened chain
     std::uint32_t lhs = 0, rhs = 0;
+    std::vector<std::uint32_t> parts;
+    std::vector<std::uint32_t> rest_min;  ///< Concat: Σ min_letters of the parts after i
     std::uint32_t lo = 0, hi = 0;
     std::uint32_t min_letters = 0;  ///< least letters a fresh attempt needs (kInf: never)
     std::vector<std::uint8_t> bits;  ///< global proposition bits used by the subformula
@@ -64,10 +67,15 @@ class OnlineMonitor {
   [[nodiscard]] WindowMode mode() const { return mode_; }
   /// The node of a subformula object of the formula the monitor was built from.
   [[nodiscard]] std::uint32_t node_of(const logic::Formula& f) const {
-    for (const auto& [p, id] : formula_nodes_)
-      if (p == &f) return id;
-    throw std::invalid_argument("OnlineMonitor: not a subformula of the monitored formula");
+    const auto it = formula_nodes_.find(&f);
+    if (it == formula_nodes_.end())
+      throw std::invalid_argument("OnlineMonitor: not a subformula of the monitored formula");
+    return it->second;
   }
+
+  /// Formulas nested deeper than this are rejected (the construction recurses over the tree;
+  /// the parser's own limit is far lower).
+  static constexpr std::size_t kMaxDepth = 5000;
 
   /// δ of subformula `n` from `state` on the (global) letter: a state id, kDone or kFailed.
   std::uint32_t step(std::uint32_t n, std::uint32_t state, logic::Letter letter);
@@ -87,7 +95,7 @@ class OnlineMonitor {
 
  private:
   std::uint32_t build(const logic::Formula& f, const std::vector<std::string>& propositions,
-                      std::vector<std::pair<const logic::Formula*, std::uint32_t>>& seen);
+                      std::size_t depth);
   std::uint32_t compute(std::uint32_t n, std::uint32_t state, logic::Letter letter);
   /// Interns a running state; kFailed when it can never complete (lower bound ∞).
   std::uint32_t intern(std::uint32_t n, std::span<const std::uint32_t> key, bool fresh = false);
@@ -101,7 +109,7 @@ class OnlineMonitor {
   std::size_t total_states_ = 0;
   std::size_t max_memo_entries_;
   std::size_t memo_entries_ = 0;
-  std::vector<std::pair<const logic::Formula*, std::uint32_t>> formula_nodes_;
+  std::unordered_map<const logic::Formula*, std::uint32_t> formula_nodes_;
   std::deque<std::vector<std::uint32_t>> scratch_;  ///< per Within depth (deque: stable refs)
   std::size_t depth_ = 0;
   std::vector<char> drop_;  ///< used only after all child steps of a Within

@@ -38,6 +38,13 @@ struct Replay {
   }
 
   std::optional<std::size_t> run(const logic::Formula& f, std::size_t start) {
+    // Concatenations are walked here even when window-free: the monitor flattens chains, so an
+    // inner link of a chain has no component automaton of its own.
+    if (const auto* cat = std::get_if<logic::Concatenation>(&f.node)) {
+      const auto c1 = run(*cat->first, start);
+      if (!c1) return std::nullopt;
+      return run(*cat->second, *c1 + 1);
+    }
     if (window_free(f)) return run_component(f, start);
     return std::visit(
         [&](const auto& x) -> std::optional<std::size_t> {
@@ -54,10 +61,6 @@ struct Replay {
             worst = any_window ? std::max(worst, lateness) : lateness;
             any_window = true;
             return c;
-          } else if constexpr (std::is_same_v<T, logic::Concatenation>) {
-            const auto c1 = run(*x.first, start);
-            if (!c1) return std::nullopt;
-            return run(*x.second, *c1 + 1);
           } else if constexpr (std::is_same_v<T, logic::Conjunction>) {
             const auto c1 = run(*x.lhs, start);
             const auto c2 = run(*x.rhs, start);

@@ -174,6 +174,37 @@ TEST(NormalDfa, SizeLimitIsReported) {
   EXPECT_NO_THROW((void)to_dfa(*f, DfaOptions{.max_states = 500}));
 }
 
+TEST(NormalDfa, LargeAndDeepInputs) {
+  // A chain of 2000 concatenated windows: linear in size, no quadratic lookups.
+  logic::FormulaRef chain = logic::make_within(logic::make_hold(0, "a"), 0, 1);
+  for (int i = 1; i < 2000; ++i)
+    chain = logic::make_concat(chain, logic::make_within(logic::make_hold(0, i % 2 ? "b" : "a"), 0, 1));
+  const Dfa d = to_dfa(*chain);
+  EXPECT_EQ(minimize(d).num_states(), 4001u);  // per window: "at its first step", "at its second"
+  logic::Word w;
+  for (int i = 0; i < 2000; ++i) w.push_back(i % 2 ? 2u : 1u);
+  EXPECT_TRUE(d.accepts(w));
+  // Nesting deeper than the construction's recursion limit is rejected, not a stack overflow.
+  logic::FormulaRef deep = logic::make_hold(0, "a");
+  for (int i = 0; i < 6000; ++i) deep = logic::make_and(deep, logic::make_hold(0, "a"));
+  EXPECT_THROW((void)to_dfa(*deep), std::invalid_argument);
+  logic::FormulaRef ok = logic::make_hold(0, "a");
+  for (int i = 0; i < 4000; ++i) ok = logic::make_and(ok, logic::make_hold(0, "a"));
+  EXPECT_EQ(to_dfa(*ok).num_states(), 2u);
+  // 16 propositions (the dense-table limit): 2^16 letters per state.
+  logic::FormulaRef wide = logic::make_hold(0, "p0");
+  for (int i = 1; i < 16; ++i) {
+    std::string name = "p";
+    name += std::to_string(i);  // (not "p" + …: GCC 12 warns falsely, -Wrestrict)
+    wide = logic::make_concat(wide, logic::make_hold(0, name));
+  }
+  const Dfa dw = to_dfa(*wide);
+  EXPECT_EQ(dw.num_letters(), 65536u);
+  EXPECT_EQ(dw.num_states(), 17u);
+  wide = logic::make_and(wide, logic::make_hold(0, "p16"));
+  EXPECT_THROW((void)to_dfa(*wide), std::invalid_argument);
+}
+
 /// Family (a) of issue 2: PyTWTL's DFA has 6n+1 states, and so has ours before minimization. The
 /// minimal DFA has 6n−2: in each window [H^1 x]^[0,n], "x seen at relative step n−1" and "x seen
 /// at step n" are equivalent (both need x on the next letter, else the window fails), one merge per

@@ -7,7 +7,7 @@
 // completion semantics (TCS 2017 Def. 3.2 as read in issue 2: a subformula started at step t
 // completes at its earliest satisfying step). A monitor state is hash-consed per subformula:
 //   H^d s       letters still needed;
-//   φ1 · φ2     (phase 1, state of φ1) or (phase 2, state of φ2);
+//   φ1 · … · φk (phase i, state of φi): chains are flattened (· is associative);
 //   φ1 ∧ / ∨ φ2 the pair of component states (∧: a finished component is "done"; ∨: "failed");
 //   [φ]^[a,b]   elapsed steps e and the set of states of the attempts of φ still alive (a fresh
 //               attempt joins at every step with e ≥ a; every start counts).
