@@ -101,6 +101,33 @@ TEST(PaperProducts, AcceptanceMatchesTheMonitorAndPiEpsReachesF) {
   }
 }
 
+// Hand-derived shortest nominal schedules on the reconstructed map (cells [row, col]).
+// Drone from S1 (0,0), φ1: 7 moves E to W2 (0,7) + hold = 8; 2 moves S to P2 (2,7) + hold = 11;
+//   max(5,4) = 5 diagonal-ish moves to O (7,3) + hold = 17.
+// Ground robot from S2 (6,7), φ1: to W2 via the northward bridge (3,6): NW, N, N (bridge), N, NE,
+//   N = 6 + hold = 7; P2 2 + hold = 10; to O via the southward bridge (3,1): 6 moves W to (2,1),
+//   S onto the bridge, S off it, 3 moves to (7,3), hold = 10 + 6 + 2 + 3 + 1 = 22.
+// Drone φ3: W1 (2,0) 2 + 1; P1 (5,0) 3 + 1; O 3 + 1 = 11.
+// Ground φ3: (4,6) 2, bridge 3, (2,6) 4, W1 (2,0) 10, hold 11; (2,1) 12, bridge 13, (4,1) 14,
+//   P1 (5,0) 15, hold 16; O 19, hold 20.
+TEST(PaperProducts, DistancesFromTheStartsMatchHandSchedules) {
+  const Scenario& sc = paper();
+  struct Case {
+    std::size_t type, task, robot;
+    std::uint32_t distance;
+  };
+  for (const Case& c : {Case{0, 0, 0, 17}, Case{2, 0, 4, 22}, Case{0, 2, 0, 11}, Case{3, 2, 6, 20}}) {
+    const GridModel g = build_grid_model(sc, c.type);
+    const MdpState start = g.state_at(sc.robots[c.robot].start);
+    for (automata::DfaKind kind : {automata::DfaKind::Normal, automata::DfaKind::Relaxed}) {
+      const ProductMdp p = build_product(g.mdp, automata::to_dfa(*sc.tasks[c.task].formula, kind));
+      const auto d = distance_to_accepting(p);
+      EXPECT_EQ(d[p.initial_state(start).index()], c.distance)
+          << sc.robot_types[c.type].name << " " << sc.tasks[c.task].name;
+    }
+  }
+}
+
 TEST(PaperProducts, RelaxedPolicyOnThePairProductIsJudgedByTheNormalDfa) {
   const Scenario& sc = paper();
   std::mt19937_64 rng(2);

@@ -190,6 +190,44 @@ TEST(Product, PairProductAndPolicyTransfer) {
   EXPECT_THROW((void)policy_from_secondary(pair, pr, Policy{}), std::invalid_argument);
 }
 
+// A line s0 - s1 - s2 with G at s2 and "G eventually": distances 2, 1, 0 (the horizon-0/1/2 cases);
+// π^ε moves right; an unreachable-goal variant gives ∞ everywhere and the lowest action.
+TEST(Product, LineDistancesZeroOneTwo) {
+  MdpBuilder b({"left", "right"}, {"G"}, 0.1);
+  const MdpState s0 = b.add_state({}), s1 = b.add_state({}), s2 = b.add_state({0});
+  b.add_choice(s0, Action(0), 0.0, {s0}, {s0});
+  b.add_choice(s0, Action(1), 0.0, {s1, s0}, {s1});
+  b.add_choice(s1, Action(0), 0.0, {s0, s1}, {s0});
+  b.add_choice(s1, Action(1), 0.0, {s2, s1}, {s2});
+  b.add_choice(s2, Action(0), 0.0, {s1}, {s1});
+  const LabeledMdp m = std::move(b).build();
+  // q0 -G-> q1 (accepting), q0 -¬G-> q0.
+  const Dfa eventually(DfaKind::Normal, "", {"G"}, 2, DfaState(0), {false, true},
+                       {DfaState(0), DfaState(1), DfaState(1), DfaState(1)});
+  const ProductMdp p = build_product(m, eventually);
+  const auto d = distance_to_accepting(p);
+  EXPECT_EQ(d[p.initial_state(s0).index()], 2u);
+  EXPECT_EQ(d[p.initial_state(s1).index()], 1u);
+  EXPECT_EQ(d[p.initial_state(s2).index()], 0u);
+  const Policy pi = pi_eps_policy(p, d);
+  EXPECT_EQ(p.action(pi.at(p.initial_state(s0))), Action(1));
+  EXPECT_EQ(p.action(pi.at(p.initial_state(s1))), Action(1));
+  // The slip successor of "right" at s0 is s0 itself: only intended edges count, so a state whose
+  // only route is through a non-intended successor is at ∞.
+  MdpBuilder b2({"a", "b"}, {"G"}, 0.1);
+  const MdpState t0 = b2.add_state({}), t1 = b2.add_state({0});
+  b2.add_choice(t0, Action(0), 0.0, {t0, t1}, {t0});  // G only by slipping
+  b2.add_choice(t0, Action(1), 0.0, {t0}, {t0});
+  b2.add_choice(t1, Action(0), 0.0, {t1}, {t1});
+  const LabeledMdp m2 = std::move(b2).build();
+  const ProductMdp p2 = build_product(m2, eventually, ProductOptions{{t0}});
+  const auto d2 = distance_to_accepting(p2);
+  const ProductState i0 = p2.initial_state(t0);
+  EXPECT_EQ(d2[i0.index()], kInfiniteDistance);
+  EXPECT_EQ(p2.action(pi_eps_policy(p2, d2).at(i0)), Action(0));  // all ∞: lowest action
+  EXPECT_EQ(p2.num_accepting(), 1u);  // the slip target is still in the product
+}
+
 TEST(Product, DotExport) {
   const LabeledMdp m = fig2c();
   const ProductMdp p = build_product(m, p_then_d());
