@@ -5,7 +5,9 @@
 // (Δ(s, a, s') ≥ 1 − ε_i; non-empty), the reward R(s, a), and per state the set of atomic
 // propositions l(s) over an ordered proposition list. The transition probabilities themselves are
 // NOT here: they live in TrueDynamics, which only the simulator reads, so no robot-side computation
-// can use them by accident.
+// can use them by accident. The reward R(s, a) is kept here because Def. 2.2 puts it in the MDP;
+// in the paper the robots do not know it (the grey areas are "unknown to the robots") and learn it
+// by Q-learning, so robot-side learners should take rewards only from the simulator's observations.
 //
 // Storage is CSR: states → [choice_begin, choice_end), choices sorted by action within a state;
 // choices → [succ_begin, succ_end) with the intended successors FIRST, then the other support states.
