@@ -3,11 +3,10 @@
 // (trimmed and minimized), or located errors.
 // Exit: 0 all formulas good, 1 any specification error, 2 usage error (no input, unreadable file).
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "io.hpp"
@@ -22,9 +21,9 @@ namespace {
 
 /// What `check` reports for one formula that parsed.
 struct FormulaReport {
-  std::string file;   ///< file name, or "<formula>" for -e
+  std::string file;  ///< file name, or "<formula>" for -e
   std::uint32_t line = 0;
-  std::string text;   ///< as written
+  std::string text;  ///< as written
   logic::FormulaRef formula;
   /// Further facts (name, value), printed in order and put into the JSON object under `name`.
   std::vector<std::pair<std::string, nlohmann::json>> facts;
@@ -152,7 +151,8 @@ int run_check(const CheckOptions& options) {
   } else {
     for (const auto& r : reports) {
       std::cout << r.file << ':' << r.line << ": " << r.text << '\n';
-      for (const auto& [name, value] : r.facts) std::cout << "  " << name << ": " << fact_text(value) << '\n';
+      for (const auto& [name, value] : r.facts)
+        std::cout << "  " << name << ": " << fact_text(value) << '\n';
       for (const auto& p : r.problems) std::cout << "  error: " << p << '\n';
     }
     std::cerr << logic::render(errors);
@@ -169,10 +169,13 @@ void register_check(CLI::App& app, Context& context) {
   CLI::App* cmd = app.add_subcommand(
       "check",
       "Parse TWTL specifications (.twtl: one formula per line, '#' comments) and report each\n"
-      "formula's normalized text, propositions, time bound and automaton sizes, or located errors.\n"
-      "Exit status: 0 all good, 1 a specification error, 2 usage error (no input, unreadable file).");
+      "formula's normalized text, propositions, time bound and automaton sizes, or located "
+      "errors.\n"
+      "Exit status: 0 all good, 1 a specification error, 2 usage error (no input, unreadable "
+      "file).");
   cmd->add_option("files", options->files, "Specification files ('-' = stdin)");
-  cmd->add_option("-e,--expr", options->expressions, "A formula given on the command line (repeatable)")
+  cmd->add_option("-e,--expr", options->expressions,
+                  "A formula given on the command line (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"text", "json"}))

@@ -4,10 +4,9 @@
 // Exit: 0 the monitor ran (whatever the verdict), 1 a specification error, 2 usage error or a
 // malformed trace.
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "io.hpp"
@@ -29,9 +28,12 @@ struct MonitorCommandOptions {
 
 const char* verdict_word(logic::Verdict v) {
   switch (v) {
-    case logic::Verdict::Satisfied: return "satisfied";
-    case logic::Verdict::Violated: return "violated";
-    case logic::Verdict::Undecided: return "undecided";
+    case logic::Verdict::Satisfied:
+      return "satisfied";
+    case logic::Verdict::Violated:
+      return "violated";
+    case logic::Verdict::Undecided:
+      return "undecided";
   }
   return "undecided";
 }
@@ -137,7 +139,8 @@ int run_monitor(const MonitorCommandOptions& options) {
           std::cout << "not used\n";
       }
     } else {
-      std::cout << "  relaxation: none (the trace satisfies no temporal relaxation of the formula)\n";
+      std::cout
+          << "  relaxation: none (the trace satisfies no temporal relaxation of the formula)\n";
     }
   }
   if (options.format == "json") std::cout << results.dump(2) << '\n';

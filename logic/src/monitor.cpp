@@ -223,8 +223,10 @@ std::optional<std::size_t> earliest_completion(const Formula& f,
   // φ(t) started at `start` completes by start + ‖φ(t)‖ or never: later letters are irrelevant.
   std::size_t length = word.size();
   if (!options.unbounded) {
-    const auto bound = static_cast<std::uint64_t>(relaxed_time_bound(f, clamped(options).relaxation));
-    if (start < length && bound < length - start) length = start + static_cast<std::size_t>(bound) + 1;
+    const auto bound =
+        static_cast<std::uint64_t>(relaxed_time_bound(f, clamped(options).relaxation));
+    if (start < length && bound < length - start)
+      length = start + static_cast<std::size_t>(bound) + 1;
   }
   const auto relevant = word.first(length);
   Evaluator ev(props, relevant, relevant.size(), relevant.size(), options);
@@ -260,7 +262,8 @@ MonitorResult monitor(const Formula& f, const std::vector<std::string>& props,
 std::int64_t min_relaxation(const Formula& f) {
   const auto ws = windows(f);
   if (ws.empty()) return 0;
-  std::int64_t t = static_cast<std::int64_t>(ws.front()->lo) - static_cast<std::int64_t>(ws.front()->hi);
+  std::int64_t t =
+      static_cast<std::int64_t>(ws.front()->lo) - static_cast<std::int64_t>(ws.front()->hi);
   for (const Within* w : ws)
     t = std::max(t, static_cast<std::int64_t>(w->lo) - static_cast<std::int64_t>(w->hi));
   return t;
@@ -275,7 +278,8 @@ bool has_window(const Formula& f) { return !windows(f).empty(); }
 /// operands (a larger window only adds later starts and later completions).
 bool value_stable(const Formula& f) {
   if (std::holds_alternative<Hold>(f.node)) return true;
-  if (const auto* x = std::get_if<Conjunction>(&f.node)) return value_stable(*x->lhs) && value_stable(*x->rhs);
+  if (const auto* x = std::get_if<Conjunction>(&f.node))
+    return value_stable(*x->lhs) && value_stable(*x->rhs);
   if (const auto* x = std::get_if<Concatenation>(&f.node))
     return value_stable(*x->first) && value_stable(*x->second);
   if (const auto* x = std::get_if<Within>(&f.node)) return !has_window(*x->operand);
@@ -324,8 +328,10 @@ std::optional<Relaxation> temporal_relaxation(const Formula& f,
       std::int64_t lo = lowest, hi = highest;  // invariant: holds_at(hi)
       while (lo < hi) {
         const std::int64_t mid = lo + (hi - lo) / 2;
-        if (holds_at(mid)) hi = mid;
-        else lo = mid + 1;
+        if (holds_at(mid))
+          hi = mid;
+        else
+          lo = mid + 1;
       }
       least = hi;
     }

@@ -38,10 +38,10 @@ struct Token {
   std::uint64_t value = 0;  // Number: the value, saturated just above kMaxDuration
 };
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-bool is_name_start(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
 }
+bool is_name_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_name_char(char c) { return is_name_start(c) || is_digit(c); }
 
@@ -98,17 +98,39 @@ std::vector<Token> lex(std::string_view text) {
       i = j;
     } else {
       switch (c) {
-        case '!': t.kind = Tok::Bang; break;
-        case '&': t.kind = Tok::Amp; break;
-        case '|': t.kind = Tok::Pipe; break;
-        case '*': t.kind = Tok::Star; break;
-        case '[': t.kind = Tok::LBracket; break;
-        case ']': t.kind = Tok::RBracket; break;
-        case '(': t.kind = Tok::LParen; break;
-        case ')': t.kind = Tok::RParen; break;
-        case '^': t.kind = Tok::Caret; break;
-        case ',': t.kind = Tok::Comma; break;
-        default: t.kind = Tok::Invalid; break;
+        case '!':
+          t.kind = Tok::Bang;
+          break;
+        case '&':
+          t.kind = Tok::Amp;
+          break;
+        case '|':
+          t.kind = Tok::Pipe;
+          break;
+        case '*':
+          t.kind = Tok::Star;
+          break;
+        case '[':
+          t.kind = Tok::LBracket;
+          break;
+        case ']':
+          t.kind = Tok::RBracket;
+          break;
+        case '(':
+          t.kind = Tok::LParen;
+          break;
+        case ')':
+          t.kind = Tok::RParen;
+          break;
+        case '^':
+          t.kind = Tok::Caret;
+          break;
+        case ',':
+          t.kind = Tok::Comma;
+          break;
+        default:
+          t.kind = Tok::Invalid;
+          break;
       }
       ++i;
       if (t.kind == Tok::Invalid) {
@@ -185,14 +207,17 @@ class Parser {
 
   std::string describe(const Token& t) const {
     switch (t.kind) {
-      case Tok::End: return "end of formula";
+      case Tok::End:
+        return "end of formula";
       case Tok::Number: {
         std::string s(text_of(t));
         if (s.size() > 24) s = cat(s.substr(0, 24), "...");
         return cat("number ", s);
       }
-      case Tok::Invalid: return cat("character '", text_of(t), "'");
-      default: return cat("'", text_of(t), "'");
+      case Tok::Invalid:
+        return cat("character '", text_of(t), "'");
+      default:
+        return cat("'", text_of(t), "'");
     }
   }
 
@@ -237,9 +262,9 @@ class Parser {
   }
   void check_depth(std::size_t depth, std::uint32_t begin, std::uint32_t end) {
     if (depth > limits_.max_depth) {
-      error_span(begin, end,
-                 cat("formula nested too deeply (limit ", std::to_string(limits_.max_depth),
-                     " levels)"));
+      error_span(
+          begin, end,
+          cat("formula nested too deeply (limit ", std::to_string(limits_.max_depth), " levels)"));
       throw Abort{};
     }
   }
@@ -256,8 +281,8 @@ class Parser {
     Parser& p;
     Nesting(Parser& parser, const Token& at) : p(parser) {
       if (++p.recursion_ > p.limits_.max_depth) {
-        p.error_at(at, cat("formula nested too deeply (limit ",
-                           std::to_string(p.limits_.max_depth), " levels)"));
+        p.error_at(at, cat("formula nested too deeply (limit ", std::to_string(p.limits_.max_depth),
+                           " levels)"));
         throw Abort{};
       }
     }
@@ -342,8 +367,10 @@ class Parser {
         operand.formula = make_hold(0, hold->proposition, !hold->negated, span);
         return operand;
       }
-      case Tok::HoldOp: return parse_hold();
-      case Tok::LBracket: return parse_window();
+      case Tok::HoldOp:
+        return parse_hold();
+      case Tok::LBracket:
+        return parse_window();
       case Tok::LParen: {
         const Token& open = advance();
         Parsed inner = parse_disjunction();
@@ -359,8 +386,10 @@ class Parser {
         Parsed p = parse_literal(0, t.begin);
         return p;
       }
-      case Tok::Invalid: fail_at(t, cat("unexpected ", describe(t)), kOperandExpected);
-      default: unexpected(t, kOperandExpected);
+      case Tok::Invalid:
+        fail_at(t, cat("unexpected ", describe(t)), kOperandExpected);
+      default:
+        unexpected(t, kOperandExpected);
     }
   }
 
@@ -384,8 +413,11 @@ class Parser {
         note_proposition(t);
         proposition = std::string(text_of(t));
         break;
-      case Tok::True: break;
-      case Tok::False: negated = !negated; break;
+      case Tok::True:
+        break;
+      case Tok::False:
+        negated = !negated;
+        break;
       default:
         unexpected(t, duration == 0 && begin == t.begin ? kOperandExpected
                                                         : "a proposition, 'true', 'false' or '!'");
@@ -413,7 +445,7 @@ class Parser {
   }
 
   Parsed parse_hold() {
-    const Token& h = advance();  // 'H'
+    const Token& h = advance();                                // 'H'
     if (peek().kind != Tok::Caret) unexpected(peek(), "'^'");  // unreachable: HoldOp implies '^'
     advance();
     const Duration d = parse_number("a duration (a non-negative integer) after 'H^'");
@@ -442,18 +474,19 @@ class Parser {
       error_span(window_open.begin, window_close.end,
                  cat("window ", window, " is empty: its lower bound exceeds its upper bound"));
     } else if (hi - lo < inner.bound) {
-      error_span(window_open.begin, window_close.end,
-                 cat("window ", window, " is shorter than the time bound ",
-                     std::to_string(inner.bound),
-                     " of its operand, so it can never be satisfied (need b - a >= ",
-                     std::to_string(inner.bound), ")"));
+      error_span(
+          window_open.begin, window_close.end,
+          cat("window ", window, " is shorter than the time bound ", std::to_string(inner.bound),
+              " of its operand, so it can never be satisfied (need b - a >= ",
+              std::to_string(inner.bound), ")"));
     }
     count_node(open.begin, window_close.end);
     Parsed p;
     p.depth = inner.depth + 1;
     check_depth(p.depth, open.begin, window_close.end);
     p.bound = hi;
-    p.formula = make_within(std::move(inner.formula), lo, hi, SourceSpan{open.begin, window_close.end});
+    p.formula =
+        make_within(std::move(inner.formula), lo, hi, SourceSpan{open.begin, window_close.end});
     return p;
   }
 
@@ -505,9 +538,8 @@ SpecFile parse_spec_file(std::string_view text, std::string_view file_name, Pars
       ParseResult r = parse_formula(formula_text, file_name, line, limits);
       if (r.formula) {
         const auto last = formula_text.find_last_not_of(" \t\f\v\r");
-        out.entries.push_back(
-            SpecEntry{std::move(r.formula), line,
-                      std::string(formula_text.substr(first, last - first + 1))});
+        out.entries.push_back(SpecEntry{std::move(r.formula), line,
+                                        std::string(formula_text.substr(first, last - first + 1))});
       }
       for (auto& d : r.diagnostics) {
         // Show the whole file line (with its comment) under the caret.

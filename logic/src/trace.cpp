@@ -5,7 +5,9 @@
 namespace twtlkit::logic {
 
 namespace {
-bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_separator(char c) {
+  return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\f' || c == '\v';
+}
 bool is_name_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
 }
@@ -46,7 +48,8 @@ TraceResult parse_trace(std::string_view text, std::string_view file_name,
       const std::string_view name = step.substr(i, j - i);
       Diagnostic d;
       d.where = {std::string(file_name), line, static_cast<std::uint32_t>(i + 1)};
-      d.source_line = std::string(content.substr(0, content.size() - (content.ends_with('\r') ? 1 : 0)));
+      d.source_line =
+          std::string(content.substr(0, content.size() - (content.ends_with('\r') ? 1 : 0)));
       d.length = static_cast<std::uint32_t>(name.size());
       bool valid = !(name[0] >= '0' && name[0] <= '9');
       for (char c : name) valid = valid && is_name_char(c);

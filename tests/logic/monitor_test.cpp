@@ -239,10 +239,10 @@ TEST(Relaxation, Figure2Words) {
 }
 
 TEST(Relaxation, MonotoneFragment) {
-  for (const char* text : {"[H^1 P]^[1,2] * [H^0 D]^[0,2]",
-                           "[H^1 W2]^[0,15] * [H^1 P2]^[0,15] * [H^1 O]^[0,15]",
-                           "[[a]^[0,1] * b]^[0,5]", "(a | b) & [H^1 c]^[0,3]",
-                           "[a * [b]^[0,2]]^[0,9] | c", "([a]^[0,1] & H^2 b) * ([c]^[1,2] | a)"})
+  for (const char* text :
+       {"[H^1 P]^[1,2] * [H^0 D]^[0,2]", "[H^1 W2]^[0,15] * [H^1 P2]^[0,15] * [H^1 O]^[0,15]",
+        "[[a]^[0,1] * b]^[0,5]", "(a | b) & [H^1 c]^[0,3]", "[a * [b]^[0,2]]^[0,9] | c",
+        "([a]^[0,1] & H^2 b) * ([c]^[1,2] | a)"})
     EXPECT_TRUE(relaxation_monotone(*F(text))) << text;
   for (const char* text : {"([H^0 a]^[0,0] | H^3 b) * H^0 c", "[b & [!a]^[2,2]]^[3,7] * a",
                            "[[a]^[0,1]]^[0,3] * b", "(a | b) * c"})
@@ -305,8 +305,10 @@ struct Naive {
         if (!lit(*h, i)) return false;
       return true;
     }
-    if (const auto* x = std::get_if<Conjunction>(&f.node)) return by(*x->lhs, t, c) && by(*x->rhs, t, c);
-    if (const auto* x = std::get_if<Disjunction>(&f.node)) return by(*x->lhs, t, c) || by(*x->rhs, t, c);
+    if (const auto* x = std::get_if<Conjunction>(&f.node))
+      return by(*x->lhs, t, c) && by(*x->rhs, t, c);
+    if (const auto* x = std::get_if<Disjunction>(&f.node))
+      return by(*x->lhs, t, c) || by(*x->rhs, t, c);
     if (const auto* x = std::get_if<Concatenation>(&f.node)) {
       const auto c1 = first(*x->first, t);
       return c1 && by(*x->second, *c1 + 1, c);
@@ -320,7 +322,8 @@ struct Naive {
       if (b < static_cast<std::int64_t>(x.lo)) return false;
       hi = static_cast<std::int64_t>(t) + b;
     }
-    const auto limit = static_cast<std::size_t>(std::min<std::int64_t>(hi, static_cast<std::int64_t>(c)));
+    const auto limit =
+        static_cast<std::size_t>(std::min<std::int64_t>(hi, static_cast<std::int64_t>(c)));
     for (std::size_t s = t + x.lo; s <= limit; ++s)
       if (by(*x.operand, s, limit)) return true;
     return false;
@@ -339,11 +342,14 @@ TEST(Monitor, AgreesWithNaiveOracleOnRandomCases) {
   for (int i = 0; i < 1500; ++i) {
     const auto f = test::random_formula(rng, options);
     for (int j = 0; j < 6; ++j) {
-      const Word w = test::random_word(rng, 2, 1 + std::uniform_int_distribution<std::size_t>(0, 9)(rng));
+      const Word w =
+          test::random_word(rng, 2, 1 + std::uniform_int_distribution<std::size_t>(0, 9)(rng));
       MonitorOptions mo;
       const int mode = std::uniform_int_distribution<int>(0, 5)(rng);
-      if (mode == 5) mo.unbounded = true;
-      else mo.relaxation = mode - 2;  // -2 … 2
+      if (mode == 5)
+        mo.unbounded = true;
+      else
+        mo.relaxation = mode - 2;  // -2 … 2
       const std::size_t start = std::uniform_int_distribution<std::size_t>(0, 2)(rng);
       const Naive naive{props, w, mo};
       const auto expected = naive.first(*f, start);
@@ -388,7 +394,8 @@ TEST(Monitor, VerdictsAgreeWithExhaustiveContinuations) {
       }
       if (satisfies(*f, props, words[code]))
         for (std::size_t k = 0; k <= length; ++k)
-          live_prefixes.insert(Word(words[code].begin(), words[code].begin() + static_cast<std::ptrdiff_t>(k)));
+          live_prefixes.insert(
+              Word(words[code].begin(), words[code].begin() + static_cast<std::ptrdiff_t>(k)));
     }
     const bool exact = monitor_violation_is_exact(*f);
     for (const Word& w : words) {
@@ -405,13 +412,15 @@ TEST(Monitor, VerdictsAgreeWithExhaustiveContinuations) {
       bool dead_before_any = !live_prefixes.count(Word{});
       if (!dead_before_any)
         for (std::size_t k = 0; k < length; ++k)
-          if (!live_prefixes.count(Word(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(k + 1)))) {
+          if (!live_prefixes.count(
+                  Word(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(k + 1)))) {
             first_dead = k;
             break;
           }
       // Sound: the reported prefix is dead.
       if (m.decided_at) {
-        ASSERT_FALSE(live_prefixes.count(Word(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(*m.decided_at + 1))))
+        ASSERT_FALSE(live_prefixes.count(
+            Word(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(*m.decided_at + 1))))
             << to_string(*f);
       } else {
         ASSERT_TRUE(dead_before_any) << to_string(*f);
@@ -443,7 +452,8 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
     const std::int64_t lowest = min_relaxation(*f);
     const std::size_t nw = windows(*f).size();
     for (int j = 0; j < 4; ++j) {
-      const Word w = test::random_word(rng, 2, 1 + std::uniform_int_distribution<std::size_t>(0, 11)(rng));
+      const Word w =
+          test::random_word(rng, 2, 1 + std::uniform_int_distribution<std::size_t>(0, 11)(rng));
       const auto r = temporal_relaxation(*f, props, w);
       MonitorOptions unbounded;
       unbounded.unbounded = true;
@@ -469,7 +479,8 @@ TEST(Relaxation, InvariantsOnRandomFormulasAndWords) {
       };
       // τ* is the least satisfying t (an independent linear scan; the library bisects when it may).
       ASSERT_TRUE(at(r->max)) << to_string(*f);
-      for (std::int64_t t = lowest; t < r->max; ++t) ASSERT_FALSE(at(t)) << to_string(*f) << " t=" << t;
+      for (std::int64_t t = lowest; t < r->max; ++t)
+        ASSERT_FALSE(at(t)) << to_string(*f) << " t=" << t;
       std::int64_t worst = std::numeric_limits<std::int64_t>::min();
       for (const auto& late_w : r->per_window)
         if (late_w) {

@@ -270,7 +270,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "| p15 | p16",
                  "too many propositions: 'p16' would be number 17; at most 16 distinct "
                  "propositions are supported (automata are dense over 2^AP)",
-                 87, 3, "" }));
+                 87, 3, ""}));
 
 TEST(ParseErrorsMore, SeveralSemanticErrorsAreAllReported) {
   const ParseResult r = parse_formula("[a]^[3,2] & [H^3 b]^[0,1]");
@@ -432,11 +432,14 @@ TEST(ParseFuzz, MutatedValidFormulas) {
         if (pos < text.size()) text.erase(pos, 1);
         break;
       case 1:
-        text.insert(pos, 1, alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)]);
+        text.insert(
+            pos, 1,
+            alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)]);
         break;
       default:
         if (pos < text.size())
-          text[pos] = alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
+          text[pos] =
+              alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
     }
     check_outcome(text);
     if (!parse_formula(text).formula) ++rejected;

@@ -22,11 +22,11 @@
 namespace twtlkit::test {
 
 struct RandomFormulaOptions {
-  int max_depth = 3;                   ///< operator nesting below the root (0: a single hold)
-  logic::Duration max_duration = 2;    ///< largest d of H^d
-  logic::Duration max_window = 3;      ///< largest a of a window and largest slack b − a − ‖φ‖
+  int max_depth = 3;                 ///< operator nesting below the root (0: a single hold)
+  logic::Duration max_duration = 2;  ///< largest d of H^d
+  logic::Duration max_window = 3;  ///< largest a of a window and largest slack b − a − ‖φ‖
   std::vector<std::string> propositions = {"a", "b"};
-  bool allow_constants = true;         ///< also produce `true`, `false`, H^d true
+  bool allow_constants = true;  ///< also produce `true`, `false`, H^d true
 };
 
 namespace detail {
@@ -46,7 +46,7 @@ inline logic::FormulaRef random_hold(std::mt19937_64& rng, const RandomFormulaOp
 }
 }  // namespace detail
 
-/// A random valid formula; depth ≤ options.max_depth + 1 nodes.
+/// A random valid formula of AST depth at most options.max_depth + 1.
 inline logic::FormulaRef random_formula(std::mt19937_64& rng, const RandomFormulaOptions& options,
                                         int depth = 0) {
   using detail::uniform;

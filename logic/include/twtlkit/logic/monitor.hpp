@@ -41,9 +41,11 @@ struct MonitorOptions {
 
 /// The earliest step at which φ started at `start` completes in `word` (letters over `props`:
 /// bit i of a letter = props[i] holds), or nullopt when it does not complete within the word.
-[[nodiscard]] std::optional<std::size_t> earliest_completion(
-    const Formula& f, const std::vector<std::string>& props, std::span<const Letter> word,
-    std::size_t start = 0, const MonitorOptions& options = {});
+[[nodiscard]] std::optional<std::size_t> earliest_completion(const Formula& f,
+                                                             const std::vector<std::string>& props,
+                                                             std::span<const Letter> word,
+                                                             std::size_t start = 0,
+                                                             const MonitorOptions& options = {});
 
 /// word ⊨ φ: φ started at 0 completes within the word (so a longer word with this prefix also
 /// satisfies φ). Same cost as earliest_completion.

@@ -13,9 +13,9 @@
 //              | '(' formula ')'
 //              | literal                                   a bare literal s means H^0 s
 //   literal  ::= '!'* ( NAME | 'true' | 'false' )          (also `True`, `False`, as in PyTWTL)
-//   NAME     ::= [A-Za-z_][A-Za-z0-9_]*  except the keywords true/True/false/False; a name `H` is the
-//                hold operator only when the next non-blank character is '^' (so `H2o`, `Hx`, `H`
-//                alone are propositions)
+//   NAME     ::= [A-Za-z_][A-Za-z0-9_]*  except the keywords true/True/false/False; a name `H`
+//                is the hold operator only when the next non-blank character is '^' (so `H2o`,
+//                `Hx`, `H` alone are propositions)
 // Whitespace (including newlines) may appear between any two tokens; `#` and `//` (PyTWTL's
 // comment) start a comment that runs to the end of the line.
 //
@@ -76,9 +76,9 @@ struct SpecFile {
   Diagnostics diagnostics;         ///< errors of the lines that did not, with their line numbers
 };
 
-/// Reads a `.twtl` file: one formula per line; `#` or `//` starts a comment (whole-line or trailing);
-/// blank and comment-only lines are skipped. Every line is parsed independently, so one bad line
-/// does not hide the errors of the others. O(|text|).
+/// Reads a `.twtl` file: one formula per line; `#` or `//` starts a comment (whole-line or
+/// trailing); blank and comment-only lines are skipped. Every line is parsed independently, so one
+/// bad line does not hide the errors of the others. O(|text|).
 [[nodiscard]] SpecFile parse_spec_file(std::string_view text, std::string_view file_name,
                                        ParseLimits limits = {});
 
