@@ -11,6 +11,10 @@ twtlkit_module(verify
     src/sha256.cpp
     src/json_reader.cpp
     src/model_json.cpp
+    src/product_interval.cpp
+    src/static_bound.cpp
+    src/certificate.cpp
+    src/prism_export.cpp
   DEPS twtlkit::mdp
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json
 )

@@ -230,4 +230,14 @@ std::string exact_to_decimal(const ExactNumber& value, int digits) {
   return result;
 }
 
+std::string lower_decimal(double value, int digits) {
+  std::string text = exact_to_decimal(exact_from_double(value), digits);
+  if (text.find('.') != std::string::npos) {
+    while (!text.empty() && text.back() == '0') text.pop_back();
+    if (!text.empty() && text.back() == '.') text.pop_back();
+  }
+  if (text == "-0") text = "0";
+  return text;
+}
+
 }  // namespace twtlkit::verify

@@ -44,4 +44,9 @@ struct ExactNumber {
 /// −∞ (so it never overstates a lower bound); e.g. "0.8123". For display only.
 [[nodiscard]] std::string exact_to_decimal(const ExactNumber& value, int digits);
 
+/// A decimal text of `value` rounded toward −∞ with at most `digits` digits after the point and
+/// no trailing zeros ("0.6" is never printed for the double just below 3/5; "0.59999999999999997"
+/// is). For printing lower bounds as JSON numbers without overstating them.
+[[nodiscard]] std::string lower_decimal(double value, int digits = 17);
+
 }  // namespace twtlkit::verify

@@ -1,0 +1,121 @@
+// twtlkit export prism INPUT [--robot ID --task NAME --policy pi-eps|robust-optimal] [-o FILE]
+// Writes an interval model in the PRISM language (verify/prism_export.hpp). INPUT is either a
+// JSON interval model (*.json) or a scenario (YAML): then the Assumption-1 interval model of
+// one robot × task product is exported, under π^ε (dtmc with intervals) or with all choices
+// (robust-optimal; mdp with intervals), from the robot's start cell.
+// Exit: 0 ok, 1 bad model/scenario, 2 bad usage / unreadable file.
+#include <iostream>
+#include <string>
+
+#include "commands.hpp"
+#include "io.hpp"
+#include "twtlkit/automata/construct.hpp"
+#include "twtlkit/mdp/grid_model.hpp"
+#include "twtlkit/mdp/pi_eps.hpp"
+#include "twtlkit/mdp/product.hpp"
+#include "twtlkit/mdp/scenario_yaml.hpp"
+#include "twtlkit/verify/model_json.hpp"
+#include "twtlkit/verify/prism_export.hpp"
+#include "twtlkit/verify/product_interval.hpp"
+
+namespace twtlkit::cli {
+
+namespace {
+
+struct ExportArgs {
+  std::string input;
+  std::string robot, task;
+  std::string policy = "pi-eps";
+  std::string output = "-";
+  std::uint32_t horizon = 0;
+  bool force = false;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int run_export_prism(const ExportArgs& a) {
+  std::string error;
+  const auto text = read_text(a.input, error);
+  if (!text) {
+    std::cerr << "twtlkit export: " << error << "\n";
+    return 2;
+  }
+  std::string prism;
+  if (ends_with(a.input, ".json")) {
+    auto read = verify::read_model_json(*text, a.input);
+    if (!read.file) {
+      std::cerr << logic::render(read.diagnostics);
+      return 1;
+    }
+    const auto& f = *read.file;
+    const auto q = f.model.type() == verify::ModelType::Imdp ? verify::Quantifier::MaxMin : verify::Quantifier::Min;
+    prism = verify::to_prism(f.model, f.goal, f.initial, a.horizon, q, a.input);
+  } else {
+    if (a.policy != "pi-eps" && a.policy != "robust-optimal") {
+      std::cerr << "twtlkit export: --policy must be pi-eps or robust-optimal\n";
+      return 2;
+    }
+    auto read = mdp::read_scenario(*text, a.input);
+    if (!read.scenario) {
+      std::cerr << logic::render(read.diagnostics);
+      return 1;
+    }
+    const mdp::Scenario& sc = *read.scenario;
+    const auto r = a.robot.empty() ? std::optional<std::size_t>(0) : mdp::find_robot(sc, a.robot);
+    const auto t = a.task.empty() ? std::optional<std::size_t>(0) : mdp::find_task(sc, a.task);
+    if (!r || !t || sc.robots.empty() || sc.tasks.empty()) {
+      std::cerr << "twtlkit export: unknown --robot or --task (or none in the scenario)\n";
+      return 2;
+    }
+    try {
+      const mdp::GridModel grid = mdp::build_grid_model(sc, sc.robots[*r].type);
+      const automata::Dfa dfa = automata::to_dfa(*sc.tasks[*t].formula);
+      mdp::ProductOptions po;
+      const auto start = grid.state_at(sc.robots[*r].start);
+      po.initial_states = {start};
+      const mdp::ProductMdp product = mdp::build_product(grid.mdp, dfa, po);
+      const auto eps = verify::exact_epsilon(sc.robot_types[sc.robots[*r].type].epsilon_estimate);
+      const mdp::ProductState init[1] = {product.initial_state(start)};
+      const std::uint32_t horizon = a.horizon ? a.horizon : static_cast<std::uint32_t>(sc.episode_length);
+      const std::string origin = a.input + " (robot " + sc.robots[*r].id + ", task " + sc.tasks[*t].name +
+                                 ", " + a.policy + ", epsilon_i " + eps.text + ")";
+      if (a.policy == "pi-eps") {
+        const auto m = verify::assumption1_dtmc(product, grid.mdp, mdp::pi_eps_policy(product), eps, init);
+        prism = verify::to_prism(m.model, m.goal, m.state(init[0]), horizon, verify::Quantifier::Min, origin);
+      } else {
+        const auto m = verify::assumption1_mdp(product, grid.mdp, eps, init);
+        prism = verify::to_prism(m.model, m.goal, m.state(init[0]), horizon, verify::Quantifier::MaxMin, origin);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "twtlkit export: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (!write_text(a.output, prism, a.force, error)) {
+    std::cerr << "twtlkit export: " << error << "\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_export(CLI::App& app, Context& context) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand("export", "Export models to other tools.");
+  cmd->require_subcommand(1);
+  CLI::App* prism = cmd->add_subcommand(
+      "prism", "Write an interval model (JSON model or scenario robot x task) in the PRISM language.");
+  prism->add_option("input", args->input, "MODEL.json or SCENARIO.yaml")->required();
+  prism->add_option("--robot", args->robot, "robot id (scenario input; default: the first)");
+  prism->add_option("--task", args->task, "task name (scenario input; default: the first)");
+  prism->add_option("--policy", args->policy, "pi-eps (dtmc, default) or robust-optimal (mdp)");
+  prism->add_option("--horizon", args->horizon, "K for the property comment (default: T)");
+  prism->add_option("--output,-o", args->output, "output file (default '-' = stdout)");
+  prism->add_flag("--force", args->force, "overwrite an existing output file");
+  prism->callback([args, &context] { context.exit_code = run_export_prism(*args); });
+}
+
+}  // namespace twtlkit::cli

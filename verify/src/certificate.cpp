@@ -1,0 +1,185 @@
+// Bound certificates: writing and the exact audit (see certificate.hpp).
+#include "twtlkit/verify/certificate.hpp"
+
+#include <sstream>
+
+#include "model_json_internal.hpp"
+#include "twtlkit/verify/exact_reachability.hpp"
+#include "twtlkit/verify/model_json.hpp"
+
+namespace twtlkit::verify {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kMeaning =
+    "Each entry of 'bounds' claims: from each listed initial state of its interval model, the "
+    "probability of reaching a goal state within 'horizon' steps is at least 'lower_bound' "
+    "(an exact rational; 'lower_bound_decimal' is for reading only), whatever transition "
+    "probabilities inside the intervals nature picks at each step (quantifier 'min'; 'maxmin': "
+    "for the best policy of an interval MDP). 'twtlkit audit' re-checks every claim in exact "
+    "rational arithmetic.";
+
+std::string quoted(const std::string& s) { return json(s).dump(); }
+
+}  // namespace
+
+std::string write_bound_certificate(const CertificateSource& source,
+                                    const std::vector<BoundEntry>& bounds) {
+  std::ostringstream out;
+  out << "{\n  \"kind\": \"bound-certificate\",\n  \"format_version\": 1,\n"
+      << "  \"generator\": \"twtlkit 0.1.0\",\n  \"meaning\": " << quoted(kMeaning) << ",\n"
+      << "  \"source\": {\"kind\": " << quoted(source.kind) << ", \"file\": " << quoted(source.file)
+      << ", \"sha256\": " << quoted(source.sha256) << "},\n  \"bounds\": [";
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    const BoundEntry& b = bounds[i];
+    out << (i ? ",\n" : "\n") << "    {\"robot\": " << quoted(b.robot) << ", \"task\": " << quoted(b.task)
+        << ", \"formula\": " << quoted(b.formula) << ",\n     \"epsilon_i\": " << quoted(b.epsilon)
+        << ", \"policy\": " << quoted(b.policy) << ", \"horizon\": " << b.horizon
+        << ", \"quantifier\": " << quoted(std::string(to_string(b.quantifier))) << ",\n"
+        << "     \"claims\": [";
+    for (std::size_t c = 0; c < b.claims.size(); ++c) {
+      const BoundClaim& claim = b.claims[c];
+      out << (c ? ",\n" : "\n") << "       {\"initial\": " << quoted(b.model->state_name(claim.initial))
+          << ", \"start\": " << quoted(claim.start) << ", \"lower_bound\": " << quoted(claim.lower_bound.text)
+          << ", \"lower_bound_decimal\": " << exact_to_decimal(claim.lower_bound, 12) << "}";
+    }
+    out << "\n     ],\n     \"model\": " << write_model_json(*b.model, ModelState::invalid(), *b.goal, 5)
+        << "}";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+std::string certificate_kind(std::string_view json_text) {
+  logic::Diagnostics ignored;
+  auto parsed = detail::parse_json(json_text, "", ignored);
+  if (!parsed || !parsed->doc.is_object() || !parsed->doc.contains("kind")) return "";
+  return detail::string_value(parsed->doc["kind"]).value_or("");
+}
+
+AuditReport audit_bound_certificate(std::string_view text, const std::string& file) {
+  AuditReport report;
+  auto malformed = [&](const detail::ParsedJson* parsed, const std::string& pointer, std::string message) {
+    report.malformed = true;
+    report.valid = false;
+    if (parsed) {
+      report.diagnostics.push_back(detail::located(*parsed, text, file, pointer, message));
+    } else {
+      logic::Diagnostic d;
+      d.where.file = file;
+      d.message = message;
+      report.diagnostics.push_back(d);
+    }
+    report.findings.push_back(std::move(message));
+    return report;
+  };
+  auto parsed = detail::parse_json(text, file, report.diagnostics);
+  if (!parsed) {
+    report.malformed = true;
+    report.findings.push_back(report.diagnostics.empty() ? "malformed JSON" : report.diagnostics[0].message);
+    return report;
+  }
+  const json& doc = parsed->doc;
+  if (!doc.is_object()) return malformed(&*parsed, "", "a certificate must be a JSON object");
+  if (!doc.contains("kind") || detail::string_value(doc["kind"]) != std::string(kBoundCertificateKind))
+    return malformed(&*parsed, "/kind", "not a bound certificate (\"kind\" must be \"bound-certificate\")");
+  if (!doc.contains("format_version") || detail::unsigned_value(doc["format_version"]) != 1u)
+    return malformed(&*parsed, "/format_version", "unsupported format_version (expected 1)");
+  if (doc.contains("source") && doc["source"].is_object()) {
+    const json& s = doc["source"];
+    if (s.contains("kind")) report.source.kind = detail::string_value(s["kind"]).value_or("");
+    if (s.contains("file")) report.source.file = detail::string_value(s["file"]).value_or("");
+    if (s.contains("sha256")) report.source.sha256 = detail::string_value(s["sha256"]).value_or("");
+  }
+  if (!doc.contains("bounds") || !doc["bounds"].is_array())
+    return malformed(&*parsed, "", "missing array 'bounds'");
+
+  std::vector<std::string> violations;
+  std::vector<std::string> row_findings;
+  const json& bounds = doc["bounds"];
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    const std::string where = "/bounds/" + std::to_string(i);
+    const json& b = bounds[i];
+    if (!b.is_object()) return malformed(&*parsed, where, "a bound entry must be an object");
+    for (const char* key : {"horizon", "quantifier", "claims", "model"})
+      if (!b.contains(key)) return malformed(&*parsed, where, std::string("bound entry without '") + key + "'");
+    const auto horizon = detail::unsigned_value(b["horizon"]);
+    if (!horizon || *horizon > 1'000'000)
+      return malformed(&*parsed, where + "/horizon", "'horizon' must be an integer in [0, 1000000]");
+    const auto quantifier = parse_quantifier(detail::string_value(b["quantifier"]).value_or(""));
+    if (!quantifier)
+      return malformed(&*parsed, where + "/quantifier", "unknown quantifier (min, max, maxmin, maxmax, minmin, minmax)");
+    auto read = detail::read_model_object(*parsed, text, file, where + "/model", false);
+    if (!read.file) {
+      report.malformed = true;
+      report.diagnostics.insert(report.diagnostics.end(), read.diagnostics.begin(), read.diagnostics.end());
+      report.findings.push_back("bound " + std::to_string(i) + ": " +
+                                (read.diagnostics.empty() ? "bad model" : read.diagnostics[0].message));
+      return report;
+    }
+    const IntervalModel& model = read.file->model;
+    const std::string robot = b.contains("robot") ? detail::string_value(b["robot"]).value_or("") : "";
+    const std::string task = b.contains("task") ? detail::string_value(b["task"]).value_or("") : "";
+    const std::string label = "bound " + std::to_string(i) +
+                              (robot.empty() && task.empty() ? "" : " (robot '" + robot + "', task '" + task + "')");
+
+    // Independent exact re-validation of every interval row.
+    for (auto& f : exact_validate(model)) row_findings.push_back(label + ": " + f);
+
+    const json& claims = b["claims"];
+    if (!claims.is_array() || claims.empty())
+      return malformed(&*parsed, where + "/claims", "'claims' must be a non-empty array");
+    std::vector<ModelState> states;
+    std::vector<ExactNumber> claimed;
+    std::vector<std::string> starts;
+    for (std::size_t c = 0; c < claims.size(); ++c) {
+      const std::string cw = where + "/claims/" + std::to_string(c);
+      const json& claim = claims[c];
+      if (!claim.is_object() || !claim.contains("initial") || !claim.contains("lower_bound"))
+        return malformed(&*parsed, cw, "a claim needs 'initial' and 'lower_bound'");
+      const auto name = detail::string_value(claim["initial"]);
+      const auto state = name ? model.find_state(*name) : std::nullopt;
+      if (!state) return malformed(&*parsed, cw + "/initial", "claim names an unknown initial state");
+      const auto value_text = detail::number_or_string_text(claim["lower_bound"]);
+      std::string why;
+      const auto value = value_text ? parse_exact(*value_text, &why) : std::nullopt;
+      if (!value) return malformed(&*parsed, cw + "/lower_bound", "bad lower_bound: " + why);
+      states.push_back(*state);
+      claimed.push_back(*value);
+      starts.push_back(claim.contains("start") ? detail::string_value(claim["start"]).value_or("") : "");
+    }
+    const std::uint32_t hs[1] = {static_cast<std::uint32_t>(*horizon)};
+    ExactReachabilityResult exact;
+    try {
+      exact = exact_robust_reachability(model, read.file->goal, hs, *quantifier, states);
+    } catch (const std::invalid_argument& e) {
+      return malformed(&*parsed, where + "/quantifier", e.what());
+    }
+    for (std::size_t c = 0; c < states.size(); ++c) {
+      AuditedClaim a;
+      a.bound = i;
+      a.robot = robot;
+      a.task = task;
+      a.initial = model.state_name(states[c]);
+      a.start = starts[c];
+      a.quantifier = std::string(to_string(*quantifier));
+      a.horizon = hs[0];
+      a.claimed = claimed[c];
+      a.exact = exact.values[0][c];
+      a.holds = compare_exact(a.claimed, a.exact) <= 0;
+      if (!a.holds)
+        violations.push_back(label + ", initial '" + a.initial + "': claimed lower bound " +
+                             a.claimed.text + " exceeds the exact " + a.quantifier + " value " +
+                             a.exact.text + " (horizon " + std::to_string(a.horizon) + ")");
+      report.claims.push_back(std::move(a));
+    }
+  }
+  report.findings = violations;
+  report.findings.insert(report.findings.end(), row_findings.begin(), row_findings.end());
+  report.valid = report.findings.empty();
+  return report;
+}
+
+}  // namespace twtlkit::verify
