@@ -5,6 +5,7 @@ add_executable(twtlkit
   dfa_command.cpp
   check_command.cpp
   monitor_command.cpp
+  verify_command.cpp bound_command.cpp audit_command.cpp export_command.cpp
 )
 target_include_directories(twtlkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twtlkit PRIVATE

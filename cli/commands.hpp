@@ -15,5 +15,9 @@ struct Context {
 void register_dfa(CLI::App& app, Context& context);      // dfa_command.cpp
 void register_check(CLI::App& app, Context& context);    // check_command.cpp
 void register_monitor(CLI::App& app, Context& context);  // monitor_command.cpp
+void register_verify(CLI::App& app, Context& context);    // verify_command.cpp
+void register_bound(CLI::App& app, Context& context);     // bound_command.cpp
+void register_audit(CLI::App& app, Context& context);     // audit_command.cpp
+void register_export(CLI::App& app, Context& context);    // export_command.cpp
 
 }  // namespace twtlkit::cli
