@@ -10,6 +10,9 @@ twtlkit_module(alloc
     src/cbc.cpp
     src/global.cpp
     src/generate.cpp
+    src/certificate.cpp
+    src/audit.cpp
+    src/replan.cpp
   DEPS twtlkit::verify
   PRIVATE_DEPS PkgConfig::IPOPT PkgConfig::CBC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
 )

@@ -197,7 +197,9 @@ logic::Diagnostic error_at(const std::string& file, std::string message, std::ui
   return d;
 }
 
-std::optional<Provenance> read_provenance(const json& j, const std::string& where, std::string& error) {
+}  // namespace
+
+std::optional<Provenance> detail::read_provenance(const json& j, const std::string& where, std::string& error) {
   if (j.is_null()) return Provenance{};
   if (!j.is_object()) {
     error = where + ": expected an object or null";
@@ -214,13 +216,19 @@ std::optional<Provenance> read_provenance(const json& j, const std::string& wher
     StaticProvenance s;
     for (const auto& [key, value] : j.items()) {
       if (key == "kind") continue;
-      if (key != "certificate" && key != "sha256") {
+      std::string* field = key == "certificate" ? &s.certificate
+                           : key == "sha256"    ? &s.sha256
+                           : key == "robot"     ? &s.robot
+                           : key == "task"      ? &s.task
+                           : key == "initial"   ? &s.initial
+                                                : nullptr;
+      if (field == nullptr) {
         error = where + ": unknown key \"" + key + "\"";
         return std::nullopt;
       }
       auto str = detail::plain_string(value, where + "." + key, error);
       if (!str) return std::nullopt;
-      (key == "certificate" ? s.certificate : s.sha256) = *str;
+      *field = *str;
     }
     return Provenance{s};
   }
@@ -267,6 +275,8 @@ std::optional<Provenance> read_provenance(const json& j, const std::string& wher
   error = where + ".kind: expected \"static\" or \"adaptive\"";
   return std::nullopt;
 }
+
+namespace {
 
 // Reads the problem body; returns an error message or nullopt.
 std::optional<std::string> read_body(const json& root, AllocationProblem& p) {
@@ -342,7 +352,7 @@ std::optional<std::string> read_body(const json& root, AllocationProblem& p) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!m[i].is_array() || m[i].size() != k) return "provenance[" + std::to_string(i) + "]: expected K entries";
       for (std::size_t j = 0; j < k; ++j) {
-        auto prov = read_provenance(m[i][j], "provenance[" + std::to_string(i) + "][" + std::to_string(j) + "]", error);
+        auto prov = detail::read_provenance(m[i][j], "provenance[" + std::to_string(i) + "][" + std::to_string(j) + "]", error);
         if (!prov) return error;
         p.provenance.push_back(*prov);
       }
@@ -397,12 +407,28 @@ std::string write_instance(const AllocationProblem& p) {
     for (std::size_t i = 0; i < n; ++i) {
       json row = json::array();
       for (std::size_t j = 0; j < k; ++j) {
-        const auto& prov = p.provenance[i * k + j];
+        row.push_back(detail::provenance_json(p.provenance[i * k + j]));
+      }
+      root["provenance"].push_back(row);
+    }
+  }
+  return detail::exact_json_dump(root, 2) + "\n";
+}
+
+}  // namespace twtlkit::alloc
+
+namespace twtlkit::alloc::detail {
+
+nlohmann::json provenance_json(const Provenance& prov) {
+  using nlohmann::json;
         if (const auto* s = std::get_if<StaticProvenance>(&prov)) {
           json o = {{"kind", "static"}};
           if (!s->certificate.empty()) o["certificate"] = s->certificate;
           if (!s->sha256.empty()) o["sha256"] = s->sha256;
-          row.push_back(o);
+          if (!s->robot.empty()) o["robot"] = s->robot;
+          if (!s->task.empty()) o["task"] = s->task;
+          if (!s->initial.empty()) o["initial"] = s->initial;
+          return o;
         } else if (const auto* a = std::get_if<AdaptiveProvenance>(&prov)) {
           json o = {{"kind", "adaptive"}, {"n", a->n}, {"n_success", a->n_success}};
           if (a->method == ConfidenceMethod::Wilson) {
@@ -412,15 +438,10 @@ std::string write_instance(const AllocationProblem& p) {
             o["method"] = "clopper-pearson";
             o["alpha"] = number_json(ExactValue{0, a->alpha});
           }
-          row.push_back(o);
+          return o;
         } else {
-          row.push_back(nullptr);
+          return nullptr;
         }
-      }
-      root["provenance"].push_back(row);
-    }
-  }
-  return detail::exact_json_dump(root, 2) + "\n";
 }
 
-}  // namespace twtlkit::alloc
+}  // namespace twtlkit::alloc::detail

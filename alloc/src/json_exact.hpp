@@ -30,6 +30,10 @@ struct JsonParse {
 [[nodiscard]] std::optional<std::string> plain_string(const nlohmann::json& j, const std::string& where, std::string& error);
 /// A non-negative integer.
 [[nodiscard]] std::optional<std::uint64_t> count(const nlohmann::json& j, const std::string& where, std::string& error);
+/// One provenance entry as JSON (null for unknown).
+[[nodiscard]] nlohmann::json provenance_json(const Provenance& prov);
+/// Reads one provenance entry (null → monostate); nullopt with `error` set on bad input.
+[[nodiscard]] std::optional<Provenance> read_provenance(const nlohmann::json& j, const std::string& where, std::string& error);
 /// dump() that writes marked strings back as raw number literals.
 [[nodiscard]] std::string exact_json_dump(const nlohmann::json& j, int indent);
 

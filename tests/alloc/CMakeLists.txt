@@ -4,4 +4,6 @@ twtlkit_test(alloc_tests
   SOURCES
     alloc_instance_test.cpp
     alloc_solve_test.cpp
+    alloc_certificate_test.cpp
+    alloc_replan_test.cpp
   DEPS twtlkit::alloc nlohmann_json::nlohmann_json)

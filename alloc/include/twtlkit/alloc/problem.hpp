@@ -53,6 +53,9 @@ enum class ConfidenceMethod { Wilson, ClopperPearson };
 struct StaticProvenance {
   std::string certificate;  ///< path of the bound certificate (relative to the instance), may be empty
   std::string sha256;       ///< hex content hash of that file, may be empty
+  std::string robot;        ///< robot name in the bound certificate (default: this robot's name)
+  std::string task;         ///< task name in the bound certificate (default: this task's name)
+  std::string initial;      ///< the claim's initial state (default: the smallest claim of the entry)
 };
 
 struct AdaptiveProvenance {

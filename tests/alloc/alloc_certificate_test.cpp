@@ -1,0 +1,248 @@
+// Certificates: every produced certificate audits as valid; single-field mutations are accepted or
+// rejected exactly as an independent oracle (Boost.Multiprecision rationals) says.
+#include <gtest/gtest.h>
+
+#include <boost/multiprecision/cpp_int.hpp>
+#include <nlohmann/json.hpp>
+#include <functional>
+#include <sstream>
+
+#include "twtlkit/alloc/certificate.hpp"
+#include "twtlkit/alloc/generate.hpp"
+#include "twtlkit/alloc/instance_io.hpp"
+#include "twtlkit/alloc/solve.hpp"
+#include "twtlkit/verify/confidence.hpp"
+
+namespace {
+
+using namespace twtlkit::alloc;
+using R = boost::multiprecision::cpp_rational;
+using I = boost::multiprecision::cpp_int;
+using J = nlohmann::ordered_json;
+
+R rat(const std::string& s) {
+  const auto slash = s.find('/');
+  if (slash != std::string::npos) return R(I(s.substr(0, slash)), I(s.substr(slash + 1)));
+  std::string t = s;
+  bool neg = false;
+  if (!t.empty() && t[0] == '-') {
+    neg = true;
+    t.erase(0, 1);
+  }
+  long exp10 = 0;
+  if (const auto e = t.find_first_of("eE"); e != std::string::npos) {
+    exp10 = std::stol(t.substr(e + 1));
+    t = t.substr(0, e);
+  }
+  if (const auto dot = t.find('.'); dot != std::string::npos) {
+    exp10 -= static_cast<long>(t.size() - dot - 1);
+    t.erase(dot, 1);
+  }
+  t.erase(0, std::min(t.find_first_not_of('0'), t.size()));  // cpp_int reads a leading 0 as octal
+  R v(I(t.empty() ? "0" : t));
+  I p = 1;
+  for (long j = 0; j < std::labs(exp10); ++j) p *= 10;
+  v = exp10 >= 0 ? R(v * p) : R(v / p);
+  return neg ? R(-v) : v;
+}
+
+std::string text_of(const J& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
+
+// Independent validity oracle for the fields the mutations touch.
+bool oracle_valid(const J& c) {
+  const std::size_t k_count = c["tasks"].size(), n = c["robots"].size();
+  for (const auto& t : c["tasks"]) {
+    const R th = rat(text_of(t["threshold"]));
+    if (th < 0 || th >= 1) return false;
+  }
+  R objective = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    R sum = 0;
+    for (std::size_t k = 0; k <= k_count; ++k) {
+      const R a = rat(text_of(c["allocation"][i][k]));
+      if (a < 0) return false;
+      sum += a;
+      objective += a * rat(text_of(c["value"][i][k]));
+    }
+    if (sum != 1) return false;
+    for (std::size_t k = 0; k < k_count; ++k) {
+      const R l = rat(text_of(c["lower_bound"][i][k]));
+      if (l < 0 || l > 1) return false;
+    }
+  }
+  if (objective != rat(text_of(c["objective"]))) return false;
+  for (std::size_t k = 0; k < k_count; ++k) {
+    R prod = 1;
+    for (std::size_t i = 0; i < n; ++i)
+      prod *= 1 - rat(text_of(c["allocation"][i][k])) * rat(text_of(c["lower_bound"][i][k]));
+    if (1 - prod < rat(text_of(c["tasks"][k]["threshold"]))) return false;
+  }
+  if (c.contains("provenance")) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < k_count; ++k) {
+        const J& p = c["provenance"][i][k];
+        if (p.is_null() || p["kind"] != "adaptive") continue;
+        // Wilson: b ≤ W ⇔ A ≥ 0 ∧ c·D ≤ A² (A = s + c/2 − b(n + c), D = s f / n + c/4).
+        const R b = rat(text_of(c["lower_bound"][i][k]));
+        const R z = rat(text_of(p["z"]));
+        const R nn(p["n"].get<std::uint64_t>()), s(p["n_success"].get<std::uint64_t>());
+        if (s > nn) return false;
+        if (nn == 0) {
+          if (b > 0) return false;
+          continue;
+        }
+        const R cc = z * z, d = s * (nn - s) / nn + cc / 4, a = s + cc / 2 - b * (nn + cc);
+        if (a < 0 || cc * d > a * a) return false;
+      }
+  }
+  return true;
+}
+
+AllocationProblem with_adaptive_bounds(AllocationProblem p, std::uint64_t seed) {
+  p.provenance.clear();
+  for (std::size_t e = 0; e < p.lower_bound.size(); ++e) {
+    const std::uint64_t n = 200 + (seed * 31 + e * 17) % 300;
+    const std::uint64_t s = n * (7 + (e % 3)) / 10;
+    const double w = twtlkit::verify::wilson_lower_sound(n, s, 2.58);
+    p.lower_bound[e] = ExactValue{w, twtlkit::verify::exact_decimal(w)};
+    AdaptiveProvenance a;
+    a.n = n;
+    a.n_success = s;
+    a.z = "2.58";
+    p.provenance.push_back(a);
+  }
+  return p;
+}
+
+SolveOptions mode(Mode m) {
+  SolveOptions o;
+  o.mode = m;
+  o.time_limit = 10;
+  o.gap = 1e-6;
+  return o;
+}
+
+TEST(Certificate, EveryProducedCertificateAudits) {
+  std::vector<AllocationProblem> problems;
+  problems.push_back(case2_instance(1, 11));
+  problems.push_back(with_adaptive_bounds(case2_instance(1, 12), 3));
+  RandomInstanceOptions o;
+  o.robots = 5;
+  o.tasks = 2;
+  o.seed = 77;
+  problems.push_back(random_instance(o));
+  int audited = 0;
+  for (const auto& p : problems) {
+    for (Mode m : {Mode::Stochastic, Mode::Deterministic, Mode::Global}) {
+      const auto r = solve_allocation(p, mode(m));
+      if (r.status != SolveStatus::Optimal && r.status != SolveStatus::Feasible) continue;
+      const std::string cert = write_allocation_certificate(p, r, {"x.json", ""});
+      const auto report = audit_allocation_certificate(cert, ".");
+      EXPECT_TRUE(report.valid) << p.name << " " << to_string(m) << ": "
+                                << (report.findings.empty() ? std::string() : report.findings[0]);
+      EXPECT_FALSE(report.malformed);
+      EXPECT_TRUE(oracle_valid(J::parse(cert)));
+      ++audited;
+    }
+  }
+  EXPECT_GE(audited, 7);
+}
+
+TEST(Certificate, SingleFieldMutationsAreCaughtExactlyWhenTheyBreakAConstraint) {
+  const auto p = with_adaptive_bounds(case2_instance(1, 5), 9);
+  const auto r = solve_allocation(p, mode(Mode::Stochastic));
+  ASSERT_EQ(r.status, SolveStatus::Feasible);
+  const J base = J::parse(write_allocation_certificate(p, r));
+  ASSERT_TRUE(oracle_valid(base));
+  const std::size_t n = p.num_robots(), k_count = p.num_tasks();
+  std::vector<std::pair<std::string, J>> mutants;
+  const auto add = [&](std::string what, const std::function<void(J&)>& f) {
+    J c = base;
+    f(c);
+    mutants.emplace_back(std::move(what), std::move(c));
+  };
+  const auto shift = [](J& cell, const R& delta) {
+    const R v = rat(text_of(cell)) + delta;
+    std::ostringstream out;
+    out << boost::multiprecision::numerator(v) << "/" << boost::multiprecision::denominator(v);
+    cell = out.str();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k <= k_count; ++k) {
+      add("alloc+1e-30 " + std::to_string(i) + "," + std::to_string(k),
+          [&](J& c) { shift(c["allocation"][i][k], R(1, I("1000000000000000000000000000000"))); });
+      if (k < k_count) {
+        // Move mass between a task and the virtual task (keeps the row sum): breaks (4) only if tight.
+        add("task->virtual " + std::to_string(i) + "," + std::to_string(k), [&](J& c) {
+          const R a = rat(text_of(c["allocation"][i][k]));
+          const R d = a / 10 + R(1, 1000000);
+          shift(c["allocation"][i][k], -d);
+          shift(c["allocation"][i][k_count], d);
+        });
+        add("lower_bound-0.01 " + std::to_string(i) + "," + std::to_string(k),
+            [&](J& c) { shift(c["lower_bound"][i][k], R(-1, 100)); });
+        add("lower_bound+1e-12 " + std::to_string(i) + "," + std::to_string(k),
+            [&](J& c) { shift(c["lower_bound"][i][k], R(1, I("1000000000000"))); });
+        add("n_success-1 " + std::to_string(i) + "," + std::to_string(k),
+            [&](J& c) { c["provenance"][i][k]["n_success"] = c["provenance"][i][k]["n_success"].get<std::uint64_t>() - 1; });
+        add("z+0.01 " + std::to_string(i) + "," + std::to_string(k), [&](J& c) { c["provenance"][i][k]["z"] = "2.59"; });
+      }
+    }
+  }
+  for (std::size_t k = 0; k < k_count; ++k) {
+    add("threshold+1e-9 " + std::to_string(k), [&](J& c) { shift(c["tasks"][k]["threshold"], R(1, 1000000000)); });
+    add("threshold+0.05 " + std::to_string(k), [&](J& c) { shift(c["tasks"][k]["threshold"], R(5, 100)); });
+    add("threshold-0.05 " + std::to_string(k), [&](J& c) { shift(c["tasks"][k]["threshold"], R(-5, 100)); });
+    add("threshold=1 " + std::to_string(k), [&](J& c) { c["tasks"][k]["threshold"] = "1"; });
+  }
+  add("objective+1e-20", [&](J& c) { shift(c["objective"], R(1, I("100000000000000000000"))); });
+  add("negative entry", [&](J& c) {
+    shift(c["allocation"][0][0], R(-2));
+    shift(c["allocation"][0][k_count], R(2));
+  });
+  int caught = 0, accepted = 0;
+  for (const auto& [what, c] : mutants) {
+    const bool expect = oracle_valid(c);
+    const auto report = audit_allocation_certificate(c.dump(2), ".");
+    EXPECT_FALSE(report.malformed) << what;
+    EXPECT_EQ(report.valid, expect) << what << ": " << (report.findings.empty() ? "" : report.findings[0]);
+    (expect ? accepted : caught) += 1;
+  }
+  // Both kinds occur (the test can fail either way).
+  EXPECT_GT(caught, 50);
+  EXPECT_GT(accepted, 5);
+}
+
+TEST(Certificate, MalformedCertificatesAreReportedAsSuch) {
+  EXPECT_TRUE(audit_allocation_certificate("{", ".").malformed);
+  EXPECT_TRUE(audit_allocation_certificate("{\"kind\": \"bound-certificate\"}", ".").malformed);
+  const auto p = case2_instance(1, 2);
+  const auto r = solve_allocation(p, mode(Mode::Deterministic));
+  ASSERT_EQ(r.status, SolveStatus::Optimal);
+  J c = J::parse(write_allocation_certificate(p, r));
+  c["allocation"][0].erase(0);
+  EXPECT_TRUE(audit_allocation_certificate(c.dump(), ".").malformed);
+  c = J::parse(write_allocation_certificate(p, r));
+  c["lower_bound"][1][1] = "abc";
+  const auto bad = audit_allocation_certificate(c.dump(), ".", "c.json");
+  EXPECT_TRUE(bad.malformed);
+  ASSERT_FALSE(bad.diagnostics.empty());
+  EXPECT_NE(bad.diagnostics[0].message.find("lower_bound[1][1]"), std::string::npos);
+}
+
+TEST(Certificate, StaticProvenanceWithoutCertificateIsNotedNotTrusted) {
+  auto p = case2_instance(1, 4);
+  p.provenance.assign(p.lower_bound.size(), StaticProvenance{});
+  const auto r = solve_allocation(p, mode(Mode::Deterministic));
+  const auto report = audit_allocation_certificate(write_allocation_certificate(p, r), ".");
+  EXPECT_TRUE(report.valid);
+  EXPECT_EQ(report.static_checked, 0u);
+  EXPECT_FALSE(report.notes.empty());
+  // A referenced file that does not exist makes the certificate invalid.
+  p.provenance[0] = StaticProvenance{"no-such-file.json", "", "", "", ""};
+  const auto missing = audit_allocation_certificate(write_allocation_certificate(p, r), "/nonexistent");
+  EXPECT_FALSE(missing.valid);
+  EXPECT_NE(missing.findings[0].find("cannot read bound certificate"), std::string::npos);
+}
+
+}  // namespace
