@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   twtlkit::cli::register_dfa(app, context);
   twtlkit::cli::register_check(app, context);
   twtlkit::cli::register_monitor(app, context);
+  twtlkit::cli::register_simulate(app, context);
+  twtlkit::cli::register_demo(app, context);
   twtlkit::cli::register_verify(app, context);
   twtlkit::cli::register_bound(app, context);
   twtlkit::cli::register_audit(app, context);

@@ -1,3 +1,11 @@
+# The bi-level loop (robot agent, coordinator, simulation, case studies) on small scenarios.
+twtlkit_test(sim_tests
+  SOURCES
+    sim_agent_test.cpp
+    sim_coordinator_test.cpp
+    sim_end_to_end_test.cpp
+  DEPS twtlkit::alloc twtlkit::mdp)
+
 # The allocation problem (3)/(4): instances, the three solver modes against brute force, certificates,
 # audit (with single-field mutations), re-planning.
 twtlkit_test(alloc_tests

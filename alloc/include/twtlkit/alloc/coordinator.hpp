@@ -1,0 +1,98 @@
+#pragma once
+// The high-level coordinator of the bi-level loop: paper Alg. 3 (§4.3).
+//
+// Before each episode the coordinator receives every live robot's RobotStats (robot_agent.hpp),
+// builds problem (3) with the lower bounds substituted (constraint (4), Proposition 4.1), and solves
+// it with the ADAPTIVE bounds (line 4), warm-started from the previous episode's allocation; if that
+// is infeasible it solves with the STATIC bounds (lines 5–6; Assumption 2 says this is feasible), and
+// if that is infeasible too it stops with CoordinatorError naming the tasks. With
+// BoundKind::Static it solves with the static bounds only ("skipping line 4", §5 Case 1).
+// The answer is one Assignment per robot (a distribution over the K tasks and the virtual task).
+//
+// The solver is injected (AllocationSolver): normally alloc's stochastic Ipopt mode (simulation.hpp
+// binds it), in tests anything — which is how the fallback path is tested without contrived data.
+// Complexity: O(N·K) to build the problem plus the solver's time.
+
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "twtlkit/alloc/problem.hpp"
+#include "twtlkit/alloc/robot_agent.hpp"
+
+namespace twtlkit::alloc {
+
+enum class BoundKind { Static, Adaptive };
+
+/// "static" / "adaptive".
+[[nodiscard]] const char* bound_kind_name(BoundKind kind);
+
+/// What a solver answers: an allocation satisfying (4) for the given problem, or infeasible.
+struct SolveReply {
+  bool feasible = false;
+  Allocation allocation;  ///< N × (K+1) when feasible
+  std::string message;    ///< why infeasible (which tasks), or the solver's status
+};
+
+/// Solves one allocation problem; `warm_start` is the previous allocation of the same shape or null.
+using AllocationSolver =
+    std::function<SolveReply(const AllocationProblem& problem, const Allocation* warm_start)>;
+
+/// Raised when neither the adaptive nor the static problem is feasible (Assumption 2 fails).
+class CoordinatorError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CoordinatorOptions {
+  BoundKind bounds = BoundKind::Adaptive;
+  bool warm_start = true;  ///< pass the previous allocation to the solver
+  ConfidenceOptions confidence;  ///< recorded in the adaptive provenance of the problem
+};
+
+/// The result of one allocation round (Alg. 3 lines 2–6).
+struct AllocationDecision {
+  AllocationProblem problem;  ///< the problem that was solved (with its provenance)
+  Allocation allocation;
+  BoundKind used = BoundKind::Adaptive;  ///< which bounds the allocation satisfies
+  bool fell_back = false;                ///< adaptive was infeasible, static used (line 6)
+  double solve_seconds = 0.0;            ///< wall time in the solver(s)
+  std::vector<std::size_t> robots;       ///< robot index of each problem row (live robots)
+};
+
+class Coordinator {
+ public:
+  /// Task names and thresholds P_k (K), robot names (N, all robots of the run).
+  Coordinator(std::vector<std::string> task_names, std::vector<double> thresholds,
+              std::vector<std::string> robot_names, CoordinatorOptions options,
+              AllocationSolver solver);
+
+  /// Alg. 3 lines 2–6 over the robots whose stats are given (stats[j].robot is the robot index;
+  /// failed robots are simply absent). Throws CoordinatorError when both problems are infeasible,
+  /// std::invalid_argument on malformed stats (wrong K, unknown or duplicate robot).
+  [[nodiscard]] AllocationDecision allocate(const std::vector<RobotStats>& stats);
+
+  /// The distribution of row `row` of a decision as the message for its robot.
+  [[nodiscard]] static Assignment assignment(const AllocationDecision& decision, std::size_t row);
+
+  /// Builds problem (3)/(4) from stats with the chosen bounds (exposed for certificates and tests).
+  [[nodiscard]] AllocationProblem build_problem(const std::vector<RobotStats>& stats,
+                                                BoundKind bounds) const;
+
+  [[nodiscard]] const CoordinatorOptions& options() const { return options_; }
+  [[nodiscard]] std::size_t num_tasks() const { return task_names_.size(); }
+
+ private:
+  std::vector<std::string> task_names_;
+  std::vector<double> thresholds_;
+  std::vector<std::string> robot_names_;
+  CoordinatorOptions options_;
+  AllocationSolver solver_;
+  std::optional<Allocation> previous_;             ///< for the warm start
+  std::vector<std::size_t> previous_robots_;       ///< rows of previous_
+};
+
+}  // namespace twtlkit::alloc

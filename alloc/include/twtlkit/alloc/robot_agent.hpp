@@ -1,0 +1,177 @@
+#pragma once
+// The robot side of the bi-level loop: paper Alg. 2 (single-agent task execution, §4.2 C).
+//
+// A RobotAgent owns one robot's LEARNED state — TD(0) values V[k](p) on each task's product MDP,
+// the counts n, n_S, n_F per task and initial product state with their confidence lower bounds
+// (eq. 9), and a Q-table for the auxiliary reward — over an immutable, shareable RobotModel (the
+// product MDPs, π^ε policies and static lower bounds of Alg. 1 / line 6; robots of one type share
+// it). The robot ↔ coordinator boundary is a plain exchange of messages, so each robot can later run
+// in its own process: `stats()` produces a RobotStats (Alg. 2 lines 33–39), the coordinator answers
+// with an Assignment (a distribution over the K tasks and the virtual task K+1), and `execute()`
+// runs one episode (lines 10–27) and returns an EpisodeOutcome.
+//
+// Episode semantics (Alg. 2): the robot samples k from the distribution (line 11), starts in the
+// initial product state p0 of its current cell s0 (lines 12–13), and for t = 1…T follows π^ε_k while
+// the task is neither satisfied nor decided, updating V[k] by TD(0) (lines 15–19); once the product
+// reaches F⊗ (satisfied), or when k = K+1, it acts ε-greedily on Q and learns by eq. (10)
+// (lines 20–25). Deviation, documented: when the product reaches its REJECTED state (the formula can
+// no longer be satisfied in this episode), the outcome is already decided, so the robot switches to
+// the Q-learner for the rest of the episode instead of idling in the absorbing state. After the
+// episode the counts of (k, p0) are updated (line 26) and the next episode starts where this one
+// ended (line 27).
+//
+// Adaptive bound (line 37): for (k, p0) the confidence lower bound once n ≥ N (the switch
+// threshold), the static bound before. Two confidence methods: the Wilson score bound of eq. (9) —
+// the paper's choice, APPROXIMATE coverage (can undercover for small n or rates near 0/1) — and the
+// one-sided Clopper–Pearson bound, EXACT (conservative) coverage 1 − α for every p. Both are taken
+// through verify's `*_sound` functions, so the double reported is provably at most the real-valued
+// formula for those counts (what `twtlkit audit` re-checks exactly).
+//
+// Complexity: stats() O(K); execute() O(T · (log actions + support)) plus one confidence-bound
+// evaluation (O(1) for Wilson; O(min(n_S, n_F)) big-integer work for Clopper–Pearson).
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "twtlkit/alloc/problem.hpp"
+#include "twtlkit/mdp/grid_model.hpp"
+#include "twtlkit/mdp/learning.hpp"
+#include "twtlkit/mdp/pi_eps.hpp"
+#include "twtlkit/mdp/product.hpp"
+#include "twtlkit/mdp/simulator.hpp"
+
+namespace twtlkit::alloc {
+
+/// "wilson" / "clopper-pearson" (ConfidenceMethod is alloc's, problem.hpp, so that certificates
+/// record the same enum).
+[[nodiscard]] const char* confidence_method_name(ConfidenceMethod method);
+
+struct ConfidenceOptions {
+  ConfidenceMethod method = ConfidenceMethod::Wilson;
+  double z = 2.58;       ///< Wilson: z of eq. (9) (2.58 ≈ 99 % two-sided, as in the paper)
+  double alpha = 0.01;   ///< Clopper–Pearson: one-sided level 1 − alpha
+  std::uint64_t switch_after = 30;  ///< N of Alg. 2 line 37: samples before the switch
+};
+
+/// Learning rates of the robot (plain values; the paper's exact parameters are in its extended
+/// version [19], which we do not have).
+struct AgentOptions {
+  mdp::TdOptions td{.alpha = 0.1, .gamma = 0.9};
+  mdp::QLearningOptions q{.alpha = 0.1, .gamma = 0.9, .exploration = 0.1};
+  ConfidenceOptions confidence;
+};
+
+/// One task's offline part for one robot type (Alg. 1 and Alg. 2 line 6).
+struct TaskModel {
+  mdp::ProductMdp product;
+  mdp::Policy policy;                ///< π^ε on `product`
+  std::vector<double> static_bound;  ///< per MdpState s: bound from product.initial_state(s)
+  std::string bound_provenance;      ///< e.g. content hash / description of the bound computation
+};
+
+/// The immutable part of a robot: its grid model (with the true dynamics the simulator reads) and
+/// one TaskModel per task. Shared between robots of the same type.
+struct RobotModel {
+  std::shared_ptr<const mdp::GridModel> grid;
+  std::vector<TaskModel> tasks;      ///< K entries, in the scenario's task order
+  std::uint64_t episode_length = 0;  ///< T
+};
+
+// ---------------------------------------------------------------- messages
+
+/// What a robot reports about one task from its current cell (Alg. 2 lines 35–37).
+struct TaskStats {
+  double value = 0.0;             ///< V_{i,k}(p): TD(0) estimate under π^ε
+  double static_bound = 0.0;      ///< static lower bound from p
+  double confidence_bound = 0.0;  ///< confidence bound of the counts, computed once n ≥ N (0 before)
+  double adaptive_bound = 0.0;    ///< line 37: confidence_bound if n ≥ N, else static_bound
+  std::uint64_t n = 0;            ///< episodes that started at p following π^ε_k
+  std::uint64_t n_success = 0;    ///< … and satisfied φ_k
+  bool from_data = false;         ///< adaptive_bound is the confidence bound (n ≥ N)
+};
+
+/// Robot → coordinator before an episode.
+struct RobotStats {
+  std::uint32_t robot = 0;
+  std::uint32_t state = 0;        ///< current MDP state s0 (for logs and certificates)
+  std::vector<TaskStats> tasks;   ///< K entries
+  double unassigned_value = 0.0;  ///< V_{i,K+1} = max_a Q(s0, a) (line 38)
+};
+
+/// Coordinator → robot: the distribution {P_{i,k}}, K+1 entries, the last one the virtual task.
+struct Assignment {
+  std::vector<double> distribution;
+};
+
+/// Robot → coordinator after an episode.
+struct EpisodeOutcome {
+  std::uint32_t robot = 0;
+  std::size_t task = 0;           ///< executed task; K means unassigned (virtual task)
+  bool satisfied = false;         ///< φ_task satisfied within T (false when unassigned)
+  double reward = 0.0;            ///< undiscounted reward collected over the T steps
+  std::uint32_t start_state = 0;
+  std::uint32_t end_state = 0;
+};
+
+// ---------------------------------------------------------------- the agent
+
+class RobotAgent {
+ public:
+  /// `start` is the robot's initial MDP state s0. Throws std::invalid_argument when the model has
+  /// no grid, a task's static bounds do not cover every MDP state, or `start` is out of range.
+  RobotAgent(std::uint32_t robot, std::shared_ptr<const RobotModel> model, mdp::MdpState start,
+             AgentOptions options);
+
+  [[nodiscard]] std::uint32_t robot() const { return robot_; }
+  [[nodiscard]] std::size_t num_tasks() const { return model_->tasks.size(); }
+  [[nodiscard]] mdp::MdpState state() const { return state_; }
+  [[nodiscard]] const RobotModel& model() const { return *model_; }
+  [[nodiscard]] const AgentOptions& options() const { return options_; }
+
+  /// Alg. 2 stats(), lines 33–39. O(K).
+  [[nodiscard]] RobotStats stats() const;
+
+  /// Line 11: samples k ∈ {0…K} from the distribution (K+1 entries; the last is the virtual task).
+  /// Throws std::invalid_argument on a distribution of the wrong size or with no positive mass.
+  [[nodiscard]] std::size_t sample_task(const Assignment& assignment, mdp::Rng& rng) const;
+
+  /// Lines 12–27 for a given task index (K = unassigned): runs T steps in the true dynamics with
+  /// `rng`, learns, updates the counts and moves the robot.
+  EpisodeOutcome run_episode(std::size_t task, mdp::Rng& rng);
+
+  /// execute() of Alg. 2: sample_task then run_episode.
+  EpisodeOutcome execute(const Assignment& assignment, mdp::Rng& rng);
+
+  // Read access for tests and reports.
+  [[nodiscard]] std::span<const double> values(std::size_t task) const { return values_.at(task); }
+  [[nodiscard]] const mdp::QTable& q_table() const { return q_; }
+  /// Counts of (task, initial product state of MDP state s).
+  [[nodiscard]] std::uint64_t count(std::size_t task, mdp::MdpState s) const;
+  [[nodiscard]] std::uint64_t successes(std::size_t task, mdp::MdpState s) const;
+
+ private:
+  /// One ε-greedy Q-learning step from state_ (lines 21–25); returns the reward.
+  double q_step(mdp::Rng& rng);
+  void update_counts(std::size_t task, mdp::MdpState s0, bool satisfied);
+
+  std::uint32_t robot_;
+  std::shared_ptr<const RobotModel> model_;
+  AgentOptions options_;
+  mdp::World world_;
+  mdp::MdpState state_;
+  std::vector<std::vector<double>> values_;       ///< [k][product state]
+  std::vector<std::vector<std::uint64_t>> n_;     ///< [k][mdp state]
+  std::vector<std::vector<std::uint64_t>> n_s_;   ///< [k][mdp state]
+  std::vector<std::vector<double>> confidence_;   ///< [k][mdp state]
+  mdp::QTable q_;
+};
+
+/// The confidence lower bound for counts (n, n_S) with the chosen method (0 when n = 0), through
+/// verify's sound functions. O(1) Wilson; Clopper–Pearson as in verify/confidence.hpp.
+[[nodiscard]] double confidence_lower_bound(std::uint64_t n, std::uint64_t n_success,
+                                            const ConfidenceOptions& options);
+
+}  // namespace twtlkit::alloc

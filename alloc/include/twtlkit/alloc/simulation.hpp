@@ -1,0 +1,108 @@
+#pragma once
+// One run of the bi-level loop (paper Alg. 3 around Alg. 2) on a scenario: E episodes of
+//   stats() from every live robot → Coordinator::allocate → each robot samples its task →
+//   (robot failures: re-planning among the uncommitted robots, Remark 3) → each robot runs its
+//   episode in the true dynamics → a task counts as satisfied when at least one robot assigned to it
+//   satisfied its formula (§2.3).
+//
+// Setup (Alg. 1 + Alg. 2 line 6) is done once per scenario and shared by all runs: per robot TYPE
+// the grid model, per task the normal DFA, the product MDP, π^ε and the static lower bounds from
+// every start cell (verify); robots of one type share that model.
+//
+// Reproducibility: robot i of iteration m draws from make_stream(seed, m, i) only, and the solver
+// is deterministic, so a run's numbers do not depend on threads (case_study.hpp runs iterations in
+// parallel). Complexity per episode: O(N·K) for the messages, N·T simulated steps, one solve.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twtlkit/alloc/coordinator.hpp"
+#include "twtlkit/alloc/robot_agent.hpp"
+#include "twtlkit/alloc/solve.hpp"
+#include "twtlkit/mdp/scenario.hpp"
+
+namespace twtlkit::alloc {
+
+/// Everything a run needs that does not change between runs.
+struct SimulationSetup {
+  std::string scenario_name;
+  std::vector<std::string> task_names;
+  std::vector<double> thresholds;
+  std::vector<std::string> robot_names;
+  std::vector<std::shared_ptr<const RobotModel>> models;  ///< per robot (shared per type)
+  std::vector<mdp::MdpState> starts;                      ///< per robot
+  std::vector<mdp::Failure> failures;
+  std::uint64_t episode_length = 0;
+  double setup_seconds = 0.0;  ///< time to build DFAs, products, policies and static bounds
+};
+
+/// Builds the setup of a validated scenario: O(types · tasks · product size · T).
+/// Throws std::invalid_argument when a robot's start is not a state of its model.
+[[nodiscard]] SimulationSetup build_setup(const mdp::Scenario& scenario);
+
+/// The scenario with its robots duplicated `factor` times (ids suffixed "#2", "#3", …; failures
+/// kept for the originals only) — Case 2 of §5.
+[[nodiscard]] mdp::Scenario duplicate_robots(const mdp::Scenario& scenario, std::size_t factor);
+
+struct SimulationOptions {
+  std::uint64_t episodes = 2000;
+  BoundKind bounds = BoundKind::Adaptive;
+  AgentOptions agent;
+  std::uint64_t seed = 1;
+  std::uint64_t iteration = 0;  ///< stream index m (make_stream(seed, m, robot))
+  bool warm_start = true;
+  /// Every k-th episode (k > 0) the allocation certificate is passed to `on_certificate`.
+  std::uint64_t certificate_every = 0;
+};
+
+/// Per episode, what the case studies report.
+struct EpisodeRecord {
+  std::vector<std::uint8_t> satisfied;  ///< K: some robot assigned to task k satisfied φ_k
+  std::vector<std::int16_t> assigned;   ///< N: executed task (K = unassigned, −1 = failed robot)
+  double reward = 0.0;                  ///< total undiscounted reward of all robots
+  double allocation_seconds = 0.0;      ///< wall time of Alg. 3 lines 4–6 (+ re-planning)
+  bool fell_back = false;               ///< adaptive infeasible, static used
+  bool replanned = false;               ///< a failure triggered re-planning
+};
+
+struct SimulationResult {
+  std::vector<EpisodeRecord> episodes;
+  double wall_seconds = 0.0;
+};
+
+/// Called with (episode index, the decision) every certificate_every episodes; it may write an
+/// allocation certificate.
+using CertificateSink = std::function<void(std::uint64_t episode, const AllocationDecision&)>;
+/// Called after every episode with the number of episodes done.
+using EpisodeCallback = std::function<void(std::uint64_t done)>;
+
+/// Re-planning hook (Remark 3): given the problem of this episode, the rows of failed robots, the
+/// rows of robots committed to a TWTL task, and the current allocation in which every committed row
+/// puts mass 1 on the task that robot sampled, returns the new allocation (failed rows on the
+/// virtual task, committed rows unchanged) or nullopt when infeasible.
+using Replanner = std::function<std::optional<Allocation>(
+    const AllocationProblem& problem, const std::vector<std::size_t>& failed_rows,
+    const std::vector<std::size_t>& committed_rows, const Allocation& current)>;
+
+/// The paper's solver: alloc's stochastic (Ipopt) mode, warm-started when a previous allocation is
+/// given; Optimal/Feasible answers (exactly verified by solve_allocation) count as feasible, anything
+/// else as infeasible with the solver's message.
+[[nodiscard]] AllocationSolver stochastic_solver(SolveOptions base = {});
+
+/// Re-planning (Remark 3) in the stochastic mode: the uncommitted live robots solve problem (3) with
+/// the residual thresholds left by the committed robots' realized tasks (see simulation.cpp).
+[[nodiscard]] Replanner stochastic_replanner(SolveOptions base = {});
+
+/// Runs one iteration. Throws CoordinatorError when an allocation is infeasible with both bounds.
+[[nodiscard]] SimulationResult run_simulation(const SimulationSetup& setup,
+                                              const SimulationOptions& options,
+                                              const AllocationSolver& solver,
+                                              const Replanner& replanner = {},
+                                              const EpisodeCallback& progress = {},
+                                              const CertificateSink& certificates = {});
+
+}  // namespace twtlkit::alloc

@@ -1,0 +1,315 @@
+// The paper's Case 1 and Case 2 (§5) over run_simulation.
+#include "twtlkit/alloc/case_study.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace twtlkit::alloc {
+namespace {
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double sample_std(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& options,
+                           const AllocationSolver& solver, const Replanner& replanner) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n_runs = options.bounds.size();
+  const std::size_t n_jobs = n_runs * options.iterations;
+  const std::size_t k_count = setup.task_names.size();
+  const std::size_t n_robots = setup.robot_names.size();
+  std::vector<SimulationResult> results(n_jobs);
+
+  std::mutex callback_mutex;
+  std::atomic<std::uint64_t> done{0};
+  const std::uint64_t total = n_jobs * options.episodes;
+  std::atomic<std::size_t> next_job{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  std::atomic<bool> stop{false};
+
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t j = next_job.fetch_add(1);
+      if (j >= n_jobs || stop.load()) return;
+      const BoundKind kind = options.bounds[j / options.iterations];
+      const std::uint64_t iteration = j % options.iterations;
+      SimulationOptions so;
+      so.episodes = options.episodes;
+      so.bounds = kind;
+      so.agent = options.agent;
+      so.seed = options.seed;
+      // Both bound kinds of iteration m use the same streams (common random numbers), which makes
+      // their comparison sharper without affecting either one's distribution.
+      so.iteration = iteration;
+      so.certificate_every = options.certificate_every;
+      CertificateSink sink;
+      if (options.on_certificate)
+        sink = [&, kind, iteration](std::uint64_t e, const AllocationDecision& d) {
+          std::lock_guard lock(callback_mutex);
+          options.on_certificate(kind, iteration, e, d);
+        };
+      EpisodeCallback cb;
+      if (options.progress)
+        cb = [&](std::uint64_t) {
+          const std::uint64_t now = ++done;
+          if (now % 20 == 0 || now == total) {
+            std::lock_guard lock(callback_mutex);
+            options.progress(now, total);
+          }
+        };
+      try {
+        results[j] = run_simulation(setup, so, solver, replanner, cb, sink);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        return;
+      }
+    }
+  };
+  const unsigned threads =
+      std::max(1u, std::min<unsigned>(options.threads, static_cast<unsigned>(std::max<std::size_t>(n_jobs, 1))));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  CaseOneResult out;
+  out.task_names = setup.task_names;
+  out.robot_names = setup.robot_names;
+  out.episodes = options.episodes;
+  out.iterations = options.iterations;
+  out.early_episodes = std::min(options.early_episodes, options.episodes);
+  out.threads = threads;
+  out.setup_seconds = setup.setup_seconds;
+  const std::uint64_t windows = std::max<std::uint64_t>(
+      1, std::min(options.share_windows, std::max<std::uint64_t>(options.episodes, 1)));
+  const std::uint64_t window_length = (options.episodes + windows - 1) / std::max<std::uint64_t>(windows, 1);
+  double alloc_total = 0.0;
+  std::uint64_t alloc_count = 0;
+  for (std::size_t r = 0; r < n_runs; ++r) {
+    RunSummary run;
+    run.bounds = options.bounds[r];
+    run.window_length = window_length;
+    run.reward_curve.assign(options.episodes, 0.0);
+    const std::uint64_t n_windows =
+        window_length == 0 ? 0 : (options.episodes + window_length - 1) / window_length;
+    run.shares.assign(n_windows, std::vector<std::vector<double>>(
+                                     n_robots, std::vector<double>(k_count + 2, 0.0)));
+    std::vector<std::vector<double>> rates(k_count), early(k_count);
+    std::vector<std::vector<double>> it_rates;
+    std::vector<double> it_rewards;
+    double alloc_sum = 0.0;
+    for (std::uint64_t m = 0; m < options.iterations; ++m) {
+      const SimulationResult& res = results[r * options.iterations + m];
+      run.wall_seconds += res.wall_seconds;
+      std::vector<double> sat(k_count, 0.0), sat_early(k_count, 0.0);
+      double reward = 0.0;
+      for (std::uint64_t e = 0; e < res.episodes.size(); ++e) {
+        const EpisodeRecord& rec = res.episodes[e];
+        for (std::size_t k = 0; k < k_count; ++k) {
+          sat[k] += rec.satisfied[k];
+          if (e < out.early_episodes) sat_early[k] += rec.satisfied[k];
+        }
+        reward += rec.reward;
+        run.reward_curve[e] += rec.reward / static_cast<double>(options.iterations);
+        alloc_sum += rec.allocation_seconds;
+        run.fallbacks += rec.fell_back ? 1 : 0;
+        run.replans += rec.replanned ? 1 : 0;
+        auto& window = run.shares[e / window_length];
+        for (std::size_t i = 0; i < n_robots; ++i) {
+          const std::int16_t a = rec.assigned[i];
+          window[i][a < 0 ? k_count + 1 : static_cast<std::size_t>(a)] += 1.0;
+        }
+      }
+      const double ne = static_cast<double>(std::max<std::size_t>(res.episodes.size(), 1));
+      std::vector<double> this_rates(k_count);
+      for (std::size_t k = 0; k < k_count; ++k) {
+        this_rates[k] = sat[k] / ne;
+        rates[k].push_back(this_rates[k]);
+        early[k].push_back(out.early_episodes ? sat_early[k] / static_cast<double>(out.early_episodes) : 0.0);
+      }
+      it_rates.push_back(std::move(this_rates));
+      it_rewards.push_back(reward / ne);
+    }
+    for (std::uint64_t w = 0; w < n_windows; ++w) {
+      const std::uint64_t len =
+          std::min(window_length, options.episodes - w * window_length) * options.iterations;
+      for (auto& robot : run.shares[w])
+        for (double& x : robot) x /= static_cast<double>(std::max<std::uint64_t>(len, 1));
+    }
+    for (std::size_t k = 0; k < k_count; ++k) {
+      TaskRate t;
+      t.name = setup.task_names[k];
+      t.threshold = setup.thresholds[k];
+      t.rate_mean = mean(rates[k]);
+      t.rate_std = sample_std(rates[k]);
+      t.early_mean = mean(early[k]);
+      t.early_std = sample_std(early[k]);
+      t.min_rate = rates[k].empty() ? 0.0 : *std::min_element(rates[k].begin(), rates[k].end());
+      run.tasks.push_back(t);
+    }
+    run.reward_per_episode_mean = mean(it_rewards);
+    const double n_episodes = static_cast<double>(options.iterations * options.episodes);
+    run.allocation_seconds_mean = n_episodes > 0 ? alloc_sum / n_episodes : 0.0;
+    alloc_total += alloc_sum;
+    alloc_count += options.iterations * options.episodes;
+    out.iteration_rates.push_back(std::move(it_rates));
+    out.iteration_rewards.push_back(std::move(it_rewards));
+    out.runs.push_back(std::move(run));
+  }
+  out.allocation_seconds_total = alloc_total;
+  out.allocation_seconds_mean = alloc_count ? alloc_total / static_cast<double>(alloc_count) : 0.0;
+  out.wall_seconds = seconds_since(t0);
+  return out;
+}
+
+std::vector<CaseTwoPoint> run_case_two(const mdp::Scenario& scenario, const CaseTwoOptions& options,
+                                       const AllocationSolver& solver) {
+  std::vector<CaseTwoPoint> points;
+  std::uint64_t total = options.factors.size() * options.episodes, done = 0;
+  for (std::size_t factor : options.factors) {
+    const SimulationSetup setup = build_setup(duplicate_robots(scenario, factor));
+    SimulationOptions so;
+    so.episodes = options.episodes;
+    so.bounds = BoundKind::Adaptive;
+    so.agent = options.agent;
+    so.seed = options.seed;
+    EpisodeCallback cb;
+    if (options.progress)
+      cb = [&](std::uint64_t d) {
+        if (d % 20 == 0 || d == options.episodes) options.progress(done + d, total);
+      };
+    const SimulationResult res = run_simulation(setup, so, solver, {}, cb);
+    done += options.episodes;
+    CaseTwoPoint p;
+    p.factor = factor;
+    p.robots = setup.robot_names.size();
+    std::vector<double> times;
+    for (const EpisodeRecord& rec : res.episodes) {
+      times.push_back(rec.allocation_seconds);
+      p.fallbacks += rec.fell_back ? 1 : 0;
+    }
+    p.allocation_seconds_mean = mean(times);
+    if (!times.empty()) {
+      std::sort(times.begin(), times.end());
+      p.allocation_seconds_median = times[times.size() / 2];
+      p.allocation_seconds_max = times.back();
+    }
+    p.wall_seconds = res.wall_seconds;
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::string rates_csv(const CaseOneResult& result) {
+  std::string out = "task,threshold,bounds,rate_mean,rate_std,early_mean,early_std,min_rate\n";
+  for (const RunSummary& run : result.runs)
+    for (const TaskRate& t : run.tasks)
+      out += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", t.name, t.threshold,
+                         bound_kind_name(run.bounds), t.rate_mean, t.rate_std, t.early_mean,
+                         t.early_std, t.min_rate);
+  return out;
+}
+
+std::string rewards_csv(const CaseOneResult& result) {
+  std::string out = "episode";
+  for (const RunSummary& run : result.runs) out += fmt::format(",{}_reward", bound_kind_name(run.bounds));
+  out += "\n";
+  for (std::uint64_t e = 0; e < result.episodes; ++e) {
+    out += std::to_string(e);
+    for (const RunSummary& run : result.runs) out += fmt::format(",{:.6f}", run.reward_curve[e]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string shares_csv(const CaseOneResult& result) {
+  std::string out = "bounds,window_start,window_end,robot,task,share\n";
+  const std::size_t k_count = result.task_names.size();
+  for (const RunSummary& run : result.runs)
+    for (std::size_t w = 0; w < run.shares.size(); ++w) {
+      const std::uint64_t a = w * run.window_length;
+      const std::uint64_t b = std::min<std::uint64_t>(a + run.window_length, result.episodes);
+      for (std::size_t i = 0; i < run.shares[w].size(); ++i)
+        for (std::size_t k = 0; k < run.shares[w][i].size(); ++k) {
+          const std::string task = k < k_count ? result.task_names[k]
+                                   : k == k_count ? std::string("unassigned")
+                                                  : std::string("failed");
+          out += fmt::format("{},{},{},{},{},{:.6f}\n", bound_kind_name(run.bounds), a, b,
+                             result.robot_names[i], task, run.shares[w][i][k]);
+        }
+    }
+  return out;
+}
+
+std::string case_two_csv(const std::vector<CaseTwoPoint>& points) {
+  std::string out =
+      "factor,robots,allocation_seconds_mean,allocation_seconds_median,allocation_seconds_max,"
+      "fallbacks,wall_seconds\n";
+  for (const CaseTwoPoint& p : points)
+    out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{},{:.3f}\n", p.factor, p.robots,
+                       p.allocation_seconds_mean, p.allocation_seconds_median,
+                       p.allocation_seconds_max, p.fallbacks, p.wall_seconds);
+  return out;
+}
+
+std::string case_one_summary(const CaseOneResult& result) {
+  std::string out = fmt::format("Case 1: {} episodes x {} iterations, {} robots, {} tasks\n",
+                                result.episodes, result.iterations, result.robot_names.size(),
+                                result.task_names.size());
+  for (const RunSummary& run : result.runs) {
+    out += fmt::format("\n{} lower bounds: reward per episode {:.3f} (mean over iterations); "
+                       "allocation {:.3f} ms/episode; {} fallbacks to static\n",
+                       bound_kind_name(run.bounds), run.reward_per_episode_mean,
+                       run.allocation_seconds_mean * 1e3, run.fallbacks);
+    for (const TaskRate& t : run.tasks)
+      out += fmt::format("  {:<8} P_k={:.2f}  rate {:.4f} ± {:.4f} (min {:.4f}){}  first {}: {:.4f} ± {:.4f}\n",
+                         t.name, t.threshold, t.rate_mean, t.rate_std, t.min_rate,
+                         t.rate_mean >= t.threshold ? "" : "  BELOW THRESHOLD",
+                         result.early_episodes, t.early_mean, t.early_std);
+    if (!run.shares.empty()) {
+      const auto& first = run.shares.front();
+      const auto& last = run.shares.back();
+      out += "  share of episodes on a TWTL task (first window -> last window):\n";
+      const std::size_t k_count = result.task_names.size();
+      for (std::size_t i = 0; i < result.robot_names.size(); ++i) {
+        double f = 0, l = 0;
+        for (std::size_t k = 0; k < k_count; ++k) f += first[i][k], l += last[i][k];
+        out += fmt::format("    {:<10} {:.2f} -> {:.2f}\n", result.robot_names[i], f, l);
+      }
+    }
+  }
+  out += fmt::format("\nwall {:.2f} s on {} thread(s); allocation {:.2f} s in total ({:.3f} ms mean)\n",
+                     result.wall_seconds, result.threads, result.allocation_seconds_total,
+                     result.allocation_seconds_mean * 1e3);
+  return out;
+}
+
+}  // namespace twtlkit::alloc

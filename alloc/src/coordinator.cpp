@@ -1,0 +1,128 @@
+// The coordinator of the bi-level loop (paper Alg. 3).
+#include "twtlkit/alloc/coordinator.hpp"
+
+#include <algorithm>
+
+#include "twtlkit/verify/confidence.hpp"
+
+namespace twtlkit::alloc {
+
+const char* bound_kind_name(BoundKind kind) {
+  return kind == BoundKind::Static ? "static" : "adaptive";
+}
+
+Coordinator::Coordinator(std::vector<std::string> task_names, std::vector<double> thresholds,
+                         std::vector<std::string> robot_names, CoordinatorOptions options,
+                         AllocationSolver solver)
+    : task_names_(std::move(task_names)),
+      thresholds_(std::move(thresholds)),
+      robot_names_(std::move(robot_names)),
+      options_(options),
+      solver_(std::move(solver)) {
+  if (task_names_.size() != thresholds_.size())
+    throw std::invalid_argument("Coordinator: " + std::to_string(task_names_.size()) +
+                                " task names but " + std::to_string(thresholds_.size()) +
+                                " thresholds");
+  if (!solver_) throw std::invalid_argument("Coordinator: no solver");
+}
+
+AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stats,
+                                             BoundKind bounds) const {
+  const std::size_t k_count = task_names_.size();
+  std::vector<bool> seen(robot_names_.size(), false);
+  std::vector<std::string> names;
+  std::vector<double> value, lower;
+  names.reserve(stats.size());
+  value.reserve(stats.size() * (k_count + 1));
+  lower.reserve(stats.size() * k_count);
+  for (const RobotStats& s : stats) {
+    if (s.robot >= robot_names_.size() || seen[s.robot])
+      throw std::invalid_argument("Coordinator: stats of unknown or duplicate robot " +
+                                  std::to_string(s.robot));
+    if (s.tasks.size() != k_count)
+      throw std::invalid_argument("Coordinator: robot " + robot_names_[s.robot] + " reports " +
+                                  std::to_string(s.tasks.size()) + " tasks, expected " +
+                                  std::to_string(k_count));
+    seen[s.robot] = true;
+    names.push_back(robot_names_[s.robot]);
+    for (const TaskStats& t : s.tasks) {
+      value.push_back(t.value);
+      lower.push_back(bounds == BoundKind::Adaptive ? t.adaptive_bound : t.static_bound);
+    }
+    value.push_back(s.unassigned_value);
+  }
+  AllocationProblem problem =
+      make_problem("episode", task_names_, thresholds_, std::move(names), value, lower);
+  // Provenance of every bound, so a certificate of this problem can be audited (issue 4).
+  problem.provenance.reserve(stats.size() * k_count);
+  for (const RobotStats& s : stats)
+    for (const TaskStats& t : s.tasks) {
+      if (bounds == BoundKind::Adaptive && t.from_data) {
+        AdaptiveProvenance a;
+        a.n = t.n;
+        a.n_success = t.n_success;
+        a.method = options_.confidence.method;
+        a.z = verify::exact_decimal(options_.confidence.z);
+        a.alpha = verify::exact_decimal(options_.confidence.alpha);
+        problem.provenance.emplace_back(std::move(a));
+      } else {
+        problem.provenance.emplace_back(StaticProvenance{});
+      }
+    }
+  return problem;
+}
+
+AllocationDecision Coordinator::allocate(const std::vector<RobotStats>& stats) {
+  AllocationDecision d;
+  d.robots.reserve(stats.size());
+  for (const RobotStats& s : stats) d.robots.push_back(s.robot);
+
+  // The warm start is usable only when the same robots are allocated (failures change the rows).
+  const Allocation* warm =
+      options_.warm_start && previous_ && previous_robots_ == d.robots ? &*previous_ : nullptr;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  std::string adaptive_message;
+  if (options_.bounds == BoundKind::Adaptive) {  // line 4
+    d.problem = build_problem(stats, BoundKind::Adaptive);
+    SolveReply r = solver_(d.problem, warm);
+    if (r.feasible) {
+      d.allocation = std::move(r.allocation);
+      d.used = BoundKind::Adaptive;
+      d.solve_seconds = elapsed();
+      previous_ = d.allocation;
+      previous_robots_ = d.robots;
+      return d;
+    }
+    adaptive_message = r.message;
+    d.fell_back = true;
+  }
+  d.problem = build_problem(stats, BoundKind::Static);  // lines 5–6
+  SolveReply r = solver_(d.problem, warm);
+  d.solve_seconds = elapsed();
+  if (!r.feasible) {
+    std::string what = "allocation infeasible with the static lower bounds (Assumption 2 fails)";
+    if (!r.message.empty()) what += ": " + r.message;
+    if (!adaptive_message.empty()) what += "; with the adaptive bounds: " + adaptive_message;
+    throw CoordinatorError(what);
+  }
+  d.allocation = std::move(r.allocation);
+  d.used = BoundKind::Static;
+  previous_ = d.allocation;
+  previous_robots_ = d.robots;
+  return d;
+}
+
+Assignment Coordinator::assignment(const AllocationDecision& decision, std::size_t row) {
+  const Allocation& a = decision.allocation;
+  if (row >= a.robots) throw std::out_of_range("Coordinator::assignment: row out of range");
+  Assignment out;
+  out.distribution.assign(a.p.begin() + static_cast<std::ptrdiff_t>(row * a.columns),
+                          a.p.begin() + static_cast<std::ptrdiff_t>((row + 1) * a.columns));
+  return out;
+}
+
+}  // namespace twtlkit::alloc

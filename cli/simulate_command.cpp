@@ -1,0 +1,440 @@
+// twtlkit simulate SCENARIO — the bi-level loop (paper Alg. 2 + Alg. 3) as in §5 Case 1: E episodes
+// × M iterations with static and/or adaptive lower bounds; prints per task the satisfaction rate
+// (mean ± std over iterations) against P_k and the reward per episode; with --out writes CSV files,
+// SVG figures (Fig. 4a/4b, Fig. 5a; Fig. 5b with Case 2) and a text summary.
+// Exit: 0 ok, 1 bad scenario / infeasible allocation, 2 bad usage or existing output files.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "io.hpp"
+#include "plot_svg.hpp"
+#include "twtlkit/alloc/case_study.hpp"
+#include "twtlkit/alloc/instance_io.hpp"
+#include "twtlkit/mdp/scenario_yaml.hpp"
+
+namespace twtlkit::cli {
+
+namespace {
+
+/// Progress on stderr, only on a terminal: episodes done, rate, ETA.
+class Progress {
+ public:
+  explicit Progress(std::string label)
+      : label_(std::move(label)), enabled_(isatty(fileno(stderr)) != 0),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(std::uint64_t done, std::uint64_t total) {
+    if (!enabled_) return;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = t > 0 ? static_cast<double>(done) / t : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+    std::fprintf(stderr, "\r%s: %llu/%llu episodes (%.0f%%), %.0f episodes/s, ETA %.0f s   ",
+                 label_.c_str(), static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total),
+                 total ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0, rate,
+                 eta);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::vector<std::string> output_files(const SimulateRequest& r) {
+  std::vector<std::string> files{"rates.csv",        "rewards.csv",       "shares.csv",
+                                 "summary.txt",      "fig4a_rates.svg",   "fig5a_rewards.svg"};
+  if (r.bounds != "static") files.push_back("fig4b_adaptive_first_vs_all.svg");
+  if (r.case_two) {
+    files.push_back("case2_allocation_time.csv");
+    files.push_back("fig5b_allocation_time.svg");
+  }
+  return files;
+}
+
+std::string join(const std::filesystem::path& dir, const std::string& name) {
+  return (dir / name).string();
+}
+
+const alloc::RunSummary* find_run(const alloc::CaseOneResult& r, alloc::BoundKind kind) {
+  for (const auto& run : r.runs)
+    if (run.bounds == kind) return &run;
+  return nullptr;
+}
+
+std::string fig4a(const alloc::CaseOneResult& r) {
+  BarChart c;
+  c.title = fmt::format("Task satisfaction rates ({} episodes, {} iterations)", r.episodes,
+                        r.iterations);
+  c.y_label = "satisfaction rate";
+  c.categories = r.task_names;
+  for (const auto& run : r.runs) {
+    BarSeries s;
+    s.name = run.bounds == alloc::BoundKind::Adaptive ? "Adaptive lower bound" : "Static lower bound";
+    for (const auto& t : run.tasks) {
+      s.values.push_back(t.rate_mean);
+      s.errors.push_back(t.rate_std);
+    }
+    c.series.push_back(std::move(s));
+  }
+  if (!r.runs.empty())
+    for (const auto& t : r.runs.front().tasks) c.thresholds.emplace_back(t.threshold);
+  c.y_max = 1.0;
+  return render_bar_chart(c);
+}
+
+std::string fig4b(const alloc::RunSummary& run, const alloc::CaseOneResult& r) {
+  BarChart c;
+  c.title = "Task satisfaction rates (adaptive)";
+  c.y_label = "satisfaction rate";
+  c.categories = r.task_names;
+  BarSeries first{fmt::format("First {} episodes", r.early_episodes), {}, {}};
+  BarSeries all{fmt::format("{} episodes", r.episodes), {}, {}};
+  for (const auto& t : run.tasks) {
+    first.values.push_back(t.early_mean);
+    first.errors.push_back(t.early_std);
+    all.values.push_back(t.rate_mean);
+    all.errors.push_back(t.rate_std);
+    c.thresholds.emplace_back(t.threshold);
+  }
+  c.series = {first, all};
+  c.y_max = 1.0;
+  return render_bar_chart(c);
+}
+
+std::string fig5a(const alloc::CaseOneResult& r) {
+  LineChart c;
+  c.title = "Total reward of all robots per episode (mean over iterations)";
+  c.x_label = "episode";
+  c.y_label = "reward";
+  // A moving average over 20 episodes keeps the curves readable, as in Fig. 5a.
+  const std::size_t window = std::min<std::size_t>(20, std::max<std::size_t>(1, r.episodes / 10));
+  for (const auto& run : r.runs) {
+    LineSeries s;
+    s.name = std::string(alloc::bound_kind_name(run.bounds)) + " bounds";
+    double acc = 0;
+    for (std::size_t e = 0; e < run.reward_curve.size(); ++e) {
+      acc += run.reward_curve[e];
+      if (e >= window) acc -= run.reward_curve[e - window];
+      const std::size_t n = std::min(e + 1, window);
+      s.x.push_back(static_cast<double>(e));
+      s.y.push_back(acc / static_cast<double>(n));
+    }
+    c.series.push_back(std::move(s));
+  }
+  return render_line_chart(c);
+}
+
+std::string fig5b(const std::vector<alloc::CaseTwoPoint>& points) {
+  LineChart c;
+  c.title = "Allocation time per episode (adaptive bounds)";
+  c.x_label = "number of robots";
+  c.y_label = "seconds (mean over episodes)";
+  LineSeries s{"stochastic (Ipopt)", {}, {}, true};
+  for (const auto& p : points) {
+    s.x.push_back(static_cast<double>(p.robots));
+    s.y.push_back(p.allocation_seconds_mean);
+  }
+  c.series.push_back(std::move(s));
+  c.y_min = 0.0;
+  return render_line_chart(c);
+}
+
+nlohmann::json summary_json(const alloc::CaseOneResult& r) {
+  nlohmann::json j;
+  j["runs"] = nlohmann::json::array();
+  for (const auto& run : r.runs) {
+    nlohmann::json jr;
+    jr["bounds"] = alloc::bound_kind_name(run.bounds);
+    jr["tasks"] = nlohmann::json::array();
+    for (const auto& t : run.tasks)
+      jr["tasks"].push_back({{"name", t.name},
+                             {"threshold", t.threshold},
+                             {"rate_mean", t.rate_mean},
+                             {"rate_std", t.rate_std}});
+    jr["reward_per_episode_mean"] = run.reward_per_episode_mean;
+    j["runs"].push_back(std::move(jr));
+  }
+  j["allocation_seconds_mean"] = r.allocation_seconds_mean;
+  j["wall_seconds"] = r.wall_seconds;
+  return j;
+}
+
+std::string table_text(const alloc::CaseOneResult& r) {
+  const alloc::RunSummary* st = find_run(r, alloc::BoundKind::Static);
+  const alloc::RunSummary* ad = find_run(r, alloc::BoundKind::Adaptive);
+  std::string out = fmt::format("{:<10} {:>9}  {:>17}  {:>17}\n", "task", "threshold",
+                                "static rate", "adaptive rate");
+  for (std::size_t k = 0; k < r.task_names.size(); ++k) {
+    auto cell = [&](const alloc::RunSummary* run) {
+      if (!run) return fmt::format("{:>17}", "-");
+      const auto& t = run->tasks[k];
+      return fmt::format("{:>8.4f} ± {:<6.4f}", t.rate_mean, t.rate_std);
+    };
+    out += fmt::format("{:<10} {:>9.2f}  {}  {}\n", r.task_names[k],
+                       (st ? st : ad)->tasks[k].threshold, cell(st), cell(ad));
+  }
+  out += fmt::format("{:<10} {:>9}  {:>17}  {:>17}\n", "reward/ep", "",
+                     st ? fmt::format("{:.3f}", st->reward_per_episode_mean) : "-",
+                     ad ? fmt::format("{:.3f}", ad->reward_per_episode_mean) : "-");
+  return out;
+}
+
+std::string certificate_json(alloc::BoundKind kind, std::uint64_t iteration, std::uint64_t episode,
+                             const alloc::AllocationDecision& d) {
+  // The allocation problem in the instance format (exact texts and provenance), the allocation
+  // (exact dyadic doubles written with 17 significant digits round-trip) and what was used.
+  nlohmann::json j;
+  j["kind"] = "twtlkit-simulation-allocation";
+  j["run_bounds"] = alloc::bound_kind_name(kind);
+  j["bounds_used"] = alloc::bound_kind_name(d.used);
+  j["fell_back"] = d.fell_back;
+  j["iteration"] = iteration;
+  j["episode"] = episode;
+  j["instance"] = nlohmann::json::parse(alloc::write_instance(d.problem));
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t i = 0; i < d.allocation.robots; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (std::size_t k = 0; k < d.allocation.columns; ++k) row.push_back(d.allocation.at(i, k));
+    rows.push_back(std::move(row));
+  }
+  j["allocation"] = std::move(rows);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err) {
+  std::vector<alloc::BoundKind> kinds;
+  if (req.bounds == "both") kinds = {alloc::BoundKind::Static, alloc::BoundKind::Adaptive};
+  else if (req.bounds == "adaptive") kinds = {alloc::BoundKind::Adaptive};
+  else if (req.bounds == "static") kinds = {alloc::BoundKind::Static};
+  else {
+    err << "error: --bounds must be adaptive, static or both\n";
+    return 2;
+  }
+  if (req.episodes == 0 || req.iterations == 0) {
+    err << "error: --episodes and --iterations must be at least 1\n";
+    return 2;
+  }
+  if (req.certificates_every > 0 && req.out_dir.empty()) {
+    err << "error: --certificates needs --out DIR\n";
+    return 2;
+  }
+  // Refuse before a long run, not after it.
+  const std::filesystem::path dir(req.out_dir);
+  if (!req.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      err << "error: " << req.out_dir << ": cannot create directory: " << ec.message() << "\n";
+      return 2;
+    }
+    if (!req.force) {
+      for (const std::string& f : output_files(req))
+        if (std::filesystem::exists(dir / f)) {
+          err << "error: " << join(dir, f) << " exists; pass --force to replace it\n";
+          return 2;
+        }
+      if (req.certificates_every > 0 && std::filesystem::exists(dir / "certificates")) {
+        err << "error: " << join(dir, "certificates") << " exists; pass --force to replace it\n";
+        return 2;
+      }
+    }
+  }
+
+  mdp::ScenarioReadResult read = mdp::read_scenario(req.scenario_text, req.scenario_file);
+  if (!read.scenario) {
+    err << logic::render(read.diagnostics);
+    return 1;
+  }
+  const mdp::Scenario& scenario = *read.scenario;
+
+  alloc::CaseOneOptions o;
+  o.episodes = req.episodes;
+  o.iterations = req.iterations;
+  o.bounds = kinds;
+  o.seed = req.seed;
+  o.threads = std::max(1u, req.threads);
+  if (req.confidence == "clopper-pearson")
+    o.agent.confidence.method = alloc::ConfidenceMethod::ClopperPearson;
+  else if (req.confidence != "wilson") {
+    err << "error: --confidence must be wilson or clopper-pearson\n";
+    return 2;
+  }
+  o.certificate_every = req.certificates_every;
+  std::uint64_t certificates_written = 0;
+  std::string certificate_error;
+  if (req.certificates_every > 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "certificates", ec);
+    o.on_certificate = [&](alloc::BoundKind kind, std::uint64_t it, std::uint64_t e,
+                           const alloc::AllocationDecision& d) {
+      const std::string path =
+          join(dir / "certificates",
+               fmt::format("{}-it{:02}-ep{:05}.json", alloc::bound_kind_name(kind), it, e));
+      std::string error;
+      if (write_text(path, certificate_json(kind, it, e, d), req.force, error)) ++certificates_written;
+      else if (certificate_error.empty()) certificate_error = error;
+    };
+  }
+  Progress progress("simulate");
+  o.progress = [&](std::uint64_t done, std::uint64_t total) { progress.update(done, total); };
+
+  alloc::SimulationSetup setup;
+  alloc::CaseOneResult result;
+  std::vector<alloc::CaseTwoPoint> case_two;
+  try {
+    setup = alloc::build_setup(scenario);
+    result = alloc::run_case_one(setup, o, alloc::stochastic_solver(), alloc::stochastic_replanner());
+    if (req.case_two) {
+      alloc::CaseTwoOptions c2;
+      c2.episodes = req.case_two_episodes;
+      c2.seed = req.seed;
+      c2.agent = o.agent;
+      Progress p2("case 2");
+      c2.progress = [&](std::uint64_t done, std::uint64_t total) { p2.update(done, total); };
+      case_two = alloc::run_case_two(scenario, c2, alloc::stochastic_solver());
+    }
+  } catch (const alloc::CoordinatorError& e) {
+    err << "error: " << req.scenario_file << ": " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    err << "error: " << req.scenario_file << ": " << e.what() << "\n";
+    return 1;
+  }
+  if (!certificate_error.empty()) {
+    err << "error: " << certificate_error << "\n";
+    return 2;
+  }
+
+  std::string summary = alloc::case_one_summary(result);
+  if (req.case_two) {
+    summary += "\nCase 2 (adaptive bounds, allocation time per episode):\n";
+    for (const auto& p : case_two)
+      summary += fmt::format("  {:>3} robots: mean {:.3f} ms, median {:.3f} ms, max {:.3f} ms\n",
+                             p.robots, p.allocation_seconds_mean * 1e3,
+                             p.allocation_seconds_median * 1e3, p.allocation_seconds_max * 1e3);
+  }
+  if (!req.out_dir.empty()) {
+    std::vector<std::pair<std::string, std::string>> files = {
+        {"rates.csv", alloc::rates_csv(result)},
+        {"rewards.csv", alloc::rewards_csv(result)},
+        {"shares.csv", alloc::shares_csv(result)},
+        {"summary.txt", summary},
+        {"fig4a_rates.svg", fig4a(result)},
+        {"fig5a_rewards.svg", fig5a(result)}};
+    if (const alloc::RunSummary* ad = find_run(result, alloc::BoundKind::Adaptive))
+      files.emplace_back("fig4b_adaptive_first_vs_all.svg", fig4b(*ad, result));
+    if (req.case_two) {
+      files.emplace_back("case2_allocation_time.csv", alloc::case_two_csv(case_two));
+      files.emplace_back("fig5b_allocation_time.svg", fig5b(case_two));
+    }
+    for (const auto& [name, content] : files) {
+      std::string error;
+      if (!write_text(join(dir, name), content, req.force, error)) {
+        err << "error: " << error << "\n";
+        return 2;
+      }
+    }
+  }
+
+  if (req.format == "json") {
+    nlohmann::json j = summary_json(result);
+    out << j.dump(2) << "\n";
+  } else if (req.demo_table) {
+    out << table_text(result);
+  } else {
+    out << summary;
+  }
+  if (!req.out_dir.empty() && req.format != "json") {
+    out << "\nwrote CSV, SVG figures and summary.txt to " << req.out_dir;
+    if (certificates_written) out << " (" << certificates_written << " certificates)";
+    out << "\n";
+  }
+  return 0;
+}
+
+void register_simulate(CLI::App& app, Context& context) {
+  auto* cmd = app.add_subcommand(
+      "simulate",
+      "Run the bi-level loop (paper Alg. 2 + 3, §5 Case 1) on a scenario: satisfaction rates vs "
+      "thresholds and rewards, static vs adaptive lower bounds");
+  auto req = std::make_shared<SimulateRequest>();
+  auto scenario = std::make_shared<std::string>();
+  auto certificates = std::make_shared<std::string>();
+  cmd->add_option("SCENARIO", *scenario, "scenario YAML file ('-' = stdin)")->required();
+  cmd->add_option("--episodes", req->episodes, "episodes per iteration")->capture_default_str();
+  cmd->add_option("--iterations", req->iterations, "independent iterations (random streams)")
+      ->capture_default_str();
+  cmd->add_option("--bounds", req->bounds, "adaptive | static | both")
+      ->check(CLI::IsMember({"adaptive", "static", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--confidence", req->confidence,
+                  "confidence bound of the adaptive bounds: wilson (eq. 9, approximate coverage) | "
+                  "clopper-pearson (exact coverage)")
+      ->check(CLI::IsMember({"wilson", "clopper-pearson"}))
+      ->capture_default_str();
+  cmd->add_option("--seed", req->seed, "random seed")->capture_default_str();
+  cmd->add_option("--threads", req->threads,
+                  "worker threads for iterations (results do not depend on it)")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
+  cmd->add_option("--out", req->out_dir, "directory for CSV, SVG figures and summary.txt");
+  cmd->add_option("--certificates", *certificates,
+                  "every=K: write the allocation of every K-th episode to OUT/certificates/");
+  cmd->add_flag("--case2", req->case_two, "also run Case 2 (robots duplicated x1..x6)");
+  cmd->add_option("--case2-episodes", req->case_two_episodes, "episodes per Case 2 point")
+      ->capture_default_str();
+  cmd->add_option("--format", req->format, "table | json")
+      ->check(CLI::IsMember({"table", "json"}))
+      ->capture_default_str();
+  cmd->add_flag("--force", req->force, "replace existing output files");
+  cmd->callback([&context, req, scenario, certificates] {
+    if (!certificates->empty()) {
+      const std::string prefix = "every=";
+      std::uint64_t k = 0;
+      bool ok = certificates->rfind(prefix, 0) == 0 && certificates->size() > prefix.size();
+      if (ok) {
+        try {
+          std::size_t used = 0;
+          k = std::stoull(certificates->substr(prefix.size()), &used);
+          ok = used == certificates->size() - prefix.size() && k > 0;
+        } catch (const std::exception&) {
+          ok = false;
+        }
+      }
+      if (!ok) {
+        std::cerr << "error: --certificates expects every=K with K >= 1, got '" << *certificates
+                  << "'\n";
+        context.exit_code = 2;
+        return;
+      }
+      req->certificates_every = k;
+    }
+    std::string error;
+    const std::optional<std::string> text = read_text(*scenario, error);
+    if (!text) {
+      std::cerr << "error: " << error << "\n";
+      context.exit_code = 2;
+      return;
+    }
+    req->scenario_text = *text;
+    req->scenario_file = *scenario == "-" ? "<stdin>" : *scenario;
+    context.exit_code = run_simulate(*req, std::cout, std::cerr);
+  });
+}
+
+}  // namespace twtlkit::cli

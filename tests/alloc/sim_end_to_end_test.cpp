@@ -1,0 +1,115 @@
+// Seeded end-to-end runs of the bi-level loop on the small scenario: satisfaction rates at or above
+// the thresholds (statistical margin below), determinism across thread counts, failures and
+// re-planning, and the CSV/summary outputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_test_util.hpp"
+#include "twtlkit/alloc/case_study.hpp"
+
+namespace twtlkit::alloc {
+namespace {
+
+using testing::small_setup;
+
+// Margin. If every episode's allocation satisfies (4) with valid lower bounds, then given the past,
+// episode j satisfies task k with probability ≥ P_k (Theorem 4.6). The successes minus P_k per
+// episode form a submartingale with bounded increments, so by the Azuma–Hoeffding inequality
+// P(rate over n episodes < P_k − δ) ≤ exp(−2 n δ²). We pool the iterations (n = E·M) and choose
+// δ for a failure probability of 1e-6 per task: δ = sqrt(ln(1e6) / (2n)). (Adaptive bounds hold
+// only with the confidence of the interval, which the seeded run makes a fixed outcome anyway.)
+double margin(std::uint64_t n) { return std::sqrt(std::log(1e6) / (2.0 * static_cast<double>(n))); }
+
+TEST(SimEndToEnd, RatesMeetThresholdsUnderBothBoundKinds) {
+  CaseOneOptions o;
+  // Kept small for the unit-test time budget (each episode is one Ipopt solve); `twtlkit simulate`
+  // runs the long versions.
+  o.episodes = 100;
+  o.iterations = 2;
+  o.threads = 2;
+  o.seed = 2024;
+  o.agent.confidence.switch_after = 20;
+  const CaseOneResult r = run_case_one(small_setup(), o, stochastic_solver());
+  ASSERT_EQ(r.runs.size(), 2u);
+  const double d = margin(o.episodes * o.iterations);
+  for (const RunSummary& run : r.runs) {
+    ASSERT_EQ(run.tasks.size(), 2u);
+    for (const TaskRate& t : run.tasks)
+      EXPECT_GE(t.rate_mean, t.threshold - d)
+          << bound_kind_name(run.bounds) << " " << t.name << " rate " << t.rate_mean;
+    EXPECT_EQ(run.reward_curve.size(), o.episodes);
+    EXPECT_GT(run.allocation_seconds_mean, 0.0);
+  }
+  // Outputs are well-formed.
+  const std::string rates = rates_csv(r);
+  EXPECT_EQ(std::count(rates.begin(), rates.end(), '\n'), 1 + 2 * 2);
+  const std::string rewards = rewards_csv(r);
+  EXPECT_EQ(std::count(rewards.begin(), rewards.end(), '\n'), 1 + 100);
+  EXPECT_NE(case_one_summary(r).find("shuttle"), std::string::npos);
+  // Shares per window sum to 1 for every robot.
+  for (const RunSummary& run : r.runs)
+    for (const auto& w : run.shares)
+      for (const auto& robot : w) {
+        double s = 0;
+        for (double x : robot) s += x;
+        EXPECT_NEAR(s, 1.0, 1e-9);
+      }
+}
+
+TEST(SimEndToEnd, SameNumbersWhateverTheThreadCount) {
+  CaseOneOptions o;
+  o.episodes = 40;
+  o.iterations = 2;
+  o.bounds = {BoundKind::Adaptive};
+  o.agent.confidence.switch_after = 5;  // so the adaptive bounds switch within the short run
+  o.seed = 77;
+  o.threads = 1;
+  const CaseOneResult one = run_case_one(small_setup(), o, stochastic_solver());
+  o.threads = 2;
+  const CaseOneResult two = run_case_one(small_setup(), o, stochastic_solver());
+  EXPECT_EQ(one.iteration_rates, two.iteration_rates);
+  EXPECT_EQ(one.iteration_rewards, two.iteration_rewards);
+  for (std::size_t r = 0; r < one.runs.size(); ++r) {
+    EXPECT_EQ(one.runs[r].reward_curve, two.runs[r].reward_curve);
+    EXPECT_EQ(one.runs[r].shares, two.runs[r].shares);
+  }
+  // A different seed gives different numbers (the streams are really used).
+  o.seed = 78;
+  const CaseOneResult other = run_case_one(small_setup(), o, stochastic_solver());
+  EXPECT_NE(one.iteration_rewards, other.iteration_rewards);
+}
+
+TEST(SimEndToEnd, FailedRobotIsRemovedAndTasksReplanned) {
+  SimulationSetup setup = small_setup();
+  setup.failures = {{2, 40}};  // g2 fails at episode 40
+  SimulationOptions so;
+  so.episodes = 60;
+  so.seed = 5;
+  const SimulationResult r =
+      run_simulation(setup, so, stochastic_solver(), stochastic_replanner());
+  ASSERT_EQ(r.episodes.size(), 60u);
+  for (std::uint64_t e = 0; e < 60; ++e) {
+    if (e < 40) EXPECT_GE(r.episodes[e].assigned[2], 0) << e;
+    else EXPECT_EQ(r.episodes[e].assigned[2], -1) << e;
+    EXPECT_EQ(r.episodes[e].replanned, e == 40) << e;
+  }
+}
+
+TEST(SimEndToEnd, CertificatesEveryKthEpisode) {
+  SimulationOptions so;
+  so.episodes = 25;
+  so.certificate_every = 10;
+  std::vector<std::uint64_t> at;
+  const SimulationResult r = run_simulation(
+      small_setup(), so, stochastic_solver(), {}, {},
+      [&](std::uint64_t e, const AllocationDecision& d) {
+        at.push_back(e);
+        EXPECT_EQ(d.problem.num_robots(), 3u);
+        EXPECT_EQ(d.allocation.robots, 3u);
+      });
+  EXPECT_EQ(at, (std::vector<std::uint64_t>{0, 10, 20}));
+}
+
+}  // namespace
+}  // namespace twtlkit::alloc

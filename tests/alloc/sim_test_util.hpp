@@ -1,0 +1,34 @@
+#pragma once
+// Shared helpers of the sim_* tests: the small scenario of tests/alloc/data/small.yaml.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "twtlkit/alloc/simulation.hpp"
+#include "twtlkit/mdp/scenario_yaml.hpp"
+
+namespace twtlkit::alloc::testing {
+
+inline std::string data_path(const std::string& name) {
+  return (std::filesystem::path(__FILE__).parent_path() / "data" / name).string();
+}
+
+inline mdp::Scenario load_scenario(const std::string& name) {
+  mdp::ScenarioReadResult r = mdp::read_scenario_file(data_path(name));
+  if (!r.scenario) {
+    std::string msg = "cannot read " + name;
+    for (const auto& d : r.diagnostics) msg += "\n" + d.message;
+    throw std::runtime_error(msg);
+  }
+  return *r.scenario;
+}
+
+/// The setup of small.yaml, built once per test binary.
+inline const SimulationSetup& small_setup() {
+  static const SimulationSetup setup = build_setup(load_scenario("small.yaml"));
+  return setup;
+}
+
+}  // namespace twtlkit::alloc::testing
