@@ -198,7 +198,8 @@ ScenarioReadResult read_scenario_impl(std::string_view text, std::string file) {
       const YAML::Node row = grid[r];
       const std::string field = "grid[" + std::to_string(r) + "]";
       if (!row.IsScalar()) {
-        rd.error(row.Mark(), field, "expected a string of cell codes");
+        rd.error(row.Mark(), field, "expected a string of cell codes",
+                 "a quoted row such as \". # ~\" (unquoted, '#' starts a YAML comment)");
         ok = false;
         continue;
       }

@@ -173,6 +173,12 @@ TEST(ScenarioYaml, BadInputsAreLocated) {
       {"duplicate key", m + "name: a\nname: b\n", "duplicate key 'name'", 14, 1},
       {"bad region name", replace(m, "A: {code: A}", "1A: {code: A}"), "'1A' is not a valid region name", 5, 3},
       {"empty file", "", "empty scenario", 0, 0},
+      // yaml-cpp marks an empty (null) item at the next token, so the line is not checked here.
+      {"unquoted comment row", replace(m, "  - \". # B\"", "  - # B"), "grid[1]: expected a string of cell codes", 0, 0},
+      {"start region with two cells", replace(m, "A: {code: A}", "A: {code: A, cells: [[2, 0]]}"),
+       "outside the 2x3 grid", 5, 0},
+      {"two-cell start region", replace(m, "A: {code: A}", "A: {code: A, cells: [[0, 1]]}"),
+       "region 'A' has 2 cells; a start region must have exactly one", 10, 32},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);

@@ -21,6 +21,7 @@
 //   episode_length: 20                  # optional; default max ‖φ_k‖ over the tasks
 //   failures: [{robot: r1, episode: 100}]   # optional, for the simulator
 //
+// Quote grid rows: unquoted, a leading `#` starts a YAML comment and a leading `>` a folded block.
 // Built-in cell codes: `.` free, `#` restricted, `~` water, `v` `^` `>` `<` one-way bridges
 // (southward, northward, eastward, westward for ground robots). Any other code must be the `code` of a
 // declared region. Checks: 0 ≤ ε ≤ ε_i < 1; thresholds in [0, 1); regions non-empty and inside the
