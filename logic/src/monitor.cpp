@@ -60,9 +60,8 @@ class Evaluator {
   }
 
  private:
-  bool literal(const Hold& h, std::size_t i) const {
-    if (!h.proposition) return !h.negated;  // the constant true (or, negated, false)
-    if (i >= known_) return true;           // unknown letter: optimistic
+  /// Bit of the hold's proposition (looked up once per hold evaluation, not per letter).
+  std::size_t bit_of(const Hold& h) const {
     const auto it = bits_.find(*h.proposition);
     if (it == bits_.end())
       throw std::invalid_argument("monitor: proposition '" + *h.proposition +
@@ -70,14 +69,22 @@ class Evaluator {
     if (it->second >= 32)
       throw std::invalid_argument("monitor: proposition '" + *h.proposition +
                                   "' has bit index >= 32, beyond a Letter");
-    return holds(word_[i], it->second) != h.negated;
+    return it->second;
+  }
+
+  /// Whether the hold's literal holds at position i; `bit` = bit_of(h) for a proposition.
+  bool literal(const Hold& h, std::size_t bit, std::size_t i) const {
+    if (!h.proposition) return !h.negated;  // the constant true (or, negated, false)
+    if (i >= known_) return true;           // unknown letter: optimistic
+    return holds(word_[i], bit) != h.negated;
   }
 
   std::int64_t compute(const Formula& f, std::size_t t) {
     if (const auto* h = std::get_if<Hold>(&f.node)) {
       if (t + h->duration >= length_) return kNone;
+      const std::size_t bit = h->proposition ? bit_of(*h) : 0;
       for (std::size_t i = t; i <= t + h->duration; ++i)
-        if (!literal(*h, i)) return kNone;
+        if (!literal(*h, bit, i)) return kNone;
       return static_cast<std::int64_t>(t + h->duration);
     }
     if (const auto* c = std::get_if<Conjunction>(&f.node)) {
@@ -250,13 +257,26 @@ MonitorResult monitor(const Formula& f, const std::vector<std::string>& props,
     Evaluator ev(props, relevant, 0, horizon, {});
     if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, std::nullopt};
   }
-  // Once all ‖φ‖ + 1 relevant letters are known the optimistic evaluation is exact, so a word
-  // that long is decided by k = ‖φ‖ at the latest.
-  for (std::size_t k = 0; k < relevant.size(); ++k) {
+  // dead(k): the optimistic evaluation with letters 0..k known finds no completion (sound: no
+  // continuation of word[0..k] satisfies φ). Without mixed polarity dead is exact, hence monotone
+  // in k, and bisection finds the first dead step; otherwise bisection still returns a dead step
+  // (sound, possibly not the first). Once all ‖φ‖ + 1 relevant letters are known the evaluation
+  // is exact, so a word that long is decided by k = ‖φ‖ at the latest. O(log ‖φ‖) evaluations.
+  auto dead = [&](std::size_t k) {
     Evaluator ev(props, relevant, k + 1, horizon, {});
-    if (ev.completion(f, 0) < 0) return MonitorResult{Verdict::Violated, k};
+    return ev.completion(f, 0) < 0;
+  };
+  if (relevant.empty() || !dead(relevant.size() - 1))
+    return MonitorResult{Verdict::Undecided, std::nullopt};
+  std::size_t lo = 0, hi = relevant.size() - 1;  // invariant: dead(hi)
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (dead(mid))
+      hi = mid;
+    else
+      lo = mid + 1;
   }
-  return MonitorResult{Verdict::Undecided, std::nullopt};
+  return MonitorResult{Verdict::Violated, hi};
 }
 
 std::int64_t min_relaxation(const Formula& f) {

@@ -200,6 +200,28 @@ TEST(Monitor, ExtremeRelaxationsDoNotOverflow) {
   EXPECT_EQ(r->per_window, (std::vector<std::optional<std::int64_t>>{-1, 5}));
 }
 
+TEST(Monitor, LongTracesAndWideWindows) {
+  // Only the first ‖φ‖ + 1 letters matter and the decision step is bisected, so this is quick.
+  const FormulaRef f = F("[a]^[0,20000] * H^2 b");
+  const std::vector<std::string> props{"a", "b"};
+  Word w(20001, 0);
+  auto m = monitor(*f, props, w);
+  EXPECT_EQ(m.verdict, Verdict::Violated);
+  EXPECT_EQ(m.decided_at, 20000u);  // an `a` at 20000 would still have been in time
+  w.resize(10000);
+  EXPECT_EQ(monitor(*f, props, w).verdict, Verdict::Undecided);
+  w.resize(60000, 0);
+  w[7000] = 1;
+  w[7001] = w[7002] = 2;
+  m = monitor(*f, props, w);
+  EXPECT_EQ(m.verdict, Verdict::Violated);
+  EXPECT_EQ(m.decided_at, 7003u);  // H^2 b, started after the a at 7000, fails at 7003
+  w[7003] = 2;
+  m = monitor(*f, props, w);
+  EXPECT_EQ(m.verdict, Verdict::Satisfied);
+  EXPECT_EQ(m.decided_at, 7003u);
+}
+
 TEST(Monitor, RejectsGeneralNegationAndUnknownPropositions) {
   const auto f = make_not(make_hold(1, std::string("a")));
   const std::vector<std::string> props{"a"};

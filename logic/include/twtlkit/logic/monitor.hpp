@@ -70,7 +70,8 @@ struct MonitorResult {
 /// exact (k is the first such step) when no proposition occurs both negated and non-negated in
 /// φ, since the optimistic letter is then a real letter. Otherwise the reported step may come
 /// later than the first one, but never later than ‖φ‖ (all relevant letters known).
-/// Cost: O(|w|) evaluations, i.e. O(|φ| · |w| · (|w| + ‖φ‖) · W).
+/// Only the first ‖φ‖ + 1 letters are read. Cost: O(log ‖φ‖) evaluations (bisection over the
+/// decision step), each O(|φ| · ‖φ‖ · W).
 [[nodiscard]] MonitorResult monitor(const Formula& f, const std::vector<std::string>& props,
                                     std::span<const Letter> word);
 
