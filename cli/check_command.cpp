@@ -3,6 +3,7 @@
 // (trimmed and minimized), or located errors.
 // Exit: 0 all formulas good, 1 any specification error, 2 usage error (no input, unreadable file).
 #include <iostream>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,8 @@ void add_automata_facts(FormulaReport& r) {
       r.problems.push_back(std::string(name) + ": " + e.what());
     } catch (const std::invalid_argument& e) {
       r.problems.push_back(std::string(name) + ": " + e.what());
+    } catch (const std::bad_alloc&) {
+      r.problems.push_back(std::string(name) + ": out of memory building the automaton");
     }
   }
 }
