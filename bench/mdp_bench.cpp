@@ -43,6 +43,16 @@ void BM_PaperProduct(benchmark::State& state) {
     states = p.num_states();
     transitions = p.num_transitions();
   }
+  {
+    // Size when only the type's start cell seeds the search (what a bound from the start needs).
+    std::size_t robot = 0;
+    while (sc.robots[robot].type != ti) ++robot;
+    mdp::ProductOptions from_start;
+    from_start.initial_states = {g.state_at(sc.robots[robot].start)};
+    const mdp::ProductMdp ps = kind == 1 ? mdp::build_product(g.mdp, relaxed, from_start)
+                                         : mdp::build_product(g.mdp, normal, from_start);
+    state.counters["from_start_states"] = ps.num_states();
+  }
   if (kind == 2) {
     // How often the relaxed π^ε, run on the pair product, picks the same action as the normal π^ε
     // at the corresponding (s, q1) state (non-absorbing pair states).
