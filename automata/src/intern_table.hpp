@@ -1,7 +1,7 @@
 #pragma once
 // InternTable: hash-consing of variable-length keys of 32-bit words to dense ids 0, 1, 2, …
 // Keys are stored back to back in one arena, the hash index is open addressing over ids, so a
-// table of n keys of total length m costs about 4·(m + 3n) bytes. intern() and get() are O(key
+// table of n keys of total length m costs about 4·m + 40·n bytes. intern() and get() are O(key
 // length) expected. Internal to the automata module (monitor states of TWTL subformulas).
 
 #include <cstdint>
@@ -19,18 +19,21 @@ class InternTable {
   std::pair<std::uint32_t, bool> intern(std::span<const std::uint32_t> key) {
     if ((size() + 1) * 2 > slots_.size()) grow();
     const std::uint64_t h = hash(key);
-    std::size_t mask = slots_.size() - 1;
+    const auto tag = static_cast<std::uint32_t>(h >> 32);
+    const std::size_t mask = slots_.size() - 1;
     for (std::size_t i = h & mask;; i = (i + 1) & mask) {
-      const std::uint32_t id = slots_[i];
-      if (id == kEmpty) {
+      const std::uint64_t slot = slots_[i];
+      if (slot == kEmpty) {
         const auto new_id = static_cast<std::uint32_t>(size());
         data_.insert(data_.end(), key.begin(), key.end());
         start_.push_back(data_.size());
         hashes_.push_back(h);
-        slots_[i] = new_id;
+        slots_[i] = (std::uint64_t{tag} << 32) | new_id;
         return {new_id, true};
       }
-      if (hashes_[id] == h && equal(get(id), key)) return {id, false};
+      // The slot keeps the upper hash bits next to the id, so a probe rarely touches the keys.
+      const auto id = static_cast<std::uint32_t>(slot);
+      if (static_cast<std::uint32_t>(slot >> 32) == tag && equal(get(id), key)) return {id, false};
     }
   }
 
@@ -40,11 +43,11 @@ class InternTable {
   [[nodiscard]] std::size_t size() const { return start_.size() - 1; }
   [[nodiscard]] std::size_t memory_bytes() const {
     return data_.capacity() * 4 + start_.capacity() * 8 + hashes_.capacity() * 8 +
-           slots_.capacity() * 4;
+           slots_.capacity() * 8;
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
   static std::uint64_t hash(std::span<const std::uint32_t> key) {
     std::uint64_t h = 0x243F6A8885A308D3ull ^ key.size();
@@ -63,12 +66,12 @@ class InternTable {
     return true;
   }
   void grow() {
-    std::vector<std::uint32_t> slots(slots_.size() * 2, kEmpty);
+    std::vector<std::uint64_t> slots(slots_.size() * 2, kEmpty);
     const std::size_t mask = slots.size() - 1;
     for (std::uint32_t id = 0; id < size(); ++id) {
       std::size_t i = hashes_[id] & mask;
       while (slots[i] != kEmpty) i = (i + 1) & mask;
-      slots[i] = id;
+      slots[i] = ((hashes_[id] >> 32) << 32) | id;
     }
     slots_ = std::move(slots);
   }
@@ -76,7 +79,7 @@ class InternTable {
   std::vector<std::uint32_t> data_;
   std::vector<std::size_t> start_{0};
   std::vector<std::uint64_t> hashes_;
-  std::vector<std::uint32_t> slots_;
+  std::vector<std::uint64_t> slots_;  ///< (upper 32 hash bits << 32) | id, or kEmpty
 };
 
 }  // namespace twtlkit::automata::detail
