@@ -55,8 +55,8 @@ class SizeLimitExceeded : public std::runtime_error {
 
 /// The normal DFA of φ over the alphabet 2^propositions(φ): accepts exactly the words that have a
 /// prefix satisfying φ. Trimmed, not minimized. Throws std::invalid_argument for a negation of a
-/// non-atomic subformula or more than logic::kMaxPropositions propositions, SizeLimitExceeded
-/// past the limits. The Dfa's formula() text is logic::to_string(φ).
+/// non-atomic subformula, more than logic::kMaxPropositions propositions or nesting deeper than
+/// 5000 levels (the parser allows 1000), SizeLimitExceeded past the limits of DfaOptions. The Dfa's formula() text is logic::to_string(φ).
 [[nodiscard]] Dfa to_dfa(const logic::Formula& f, const DfaOptions& options = {});
 
 /// The relaxed DFA of φ: accepts exactly the words that have a prefix satisfying φ with every
