@@ -142,12 +142,16 @@ std::string fig5b(const std::vector<alloc::CaseTwoPoint>& points) {
   c.title = "Allocation time per episode (adaptive bounds)";
   c.x_label = "number of robots";
   c.y_label = "seconds (mean over episodes)";
-  LineSeries s{"stochastic (Ipopt)", {}, {}, true};
+  LineSeries s{"wall", {}, {}, true};
+  LineSeries cpu{"CPU", {}, {}, true};
   for (const auto& p : points) {
     s.x.push_back(static_cast<double>(p.robots));
     s.y.push_back(p.allocation_seconds_mean);
+    cpu.x.push_back(static_cast<double>(p.robots));
+    cpu.y.push_back(p.allocation_cpu_seconds_mean);
   }
   c.series.push_back(std::move(s));
+  c.series.push_back(std::move(cpu));
   c.y_min = 0.0;
   return render_line_chart(c);
 }
@@ -324,8 +328,8 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
   if (req.case_two) {
     summary += "\nCase 2 (adaptive bounds, allocation time per episode):\n";
     for (const auto& p : case_two)
-      summary += fmt::format("  {:>3} robots: mean {:.3f} ms, median {:.3f} ms, max {:.3f} ms\n",
-                             p.robots, p.allocation_seconds_mean * 1e3,
+      summary += fmt::format("  {:>3} robots: mean {:.3f} ms wall ({:.3f} ms CPU), median {:.3f} ms, max {:.3f} ms\n",
+                             p.robots, p.allocation_seconds_mean * 1e3, p.allocation_cpu_seconds_mean * 1e3,
                              p.allocation_seconds_median * 1e3, p.allocation_seconds_max * 1e3);
   }
   if (!req.out_dir.empty()) {

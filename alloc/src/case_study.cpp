@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -33,11 +34,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+double process_cpu_seconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 }  // namespace
 
 CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& options,
                            const AllocationSolver& solver, const Replanner& replanner) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   const std::size_t n_runs = options.bounds.size();
   const std::size_t n_jobs = n_runs * options.iterations;
   const std::size_t k_count = setup.task_names.size();
@@ -111,7 +119,7 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
   const std::uint64_t windows = std::max<std::uint64_t>(
       1, std::min(options.share_windows, std::max<std::uint64_t>(options.episodes, 1)));
   const std::uint64_t window_length = (options.episodes + windows - 1) / std::max<std::uint64_t>(windows, 1);
-  double alloc_total = 0.0;
+  double alloc_total = 0.0, alloc_cpu_total = 0.0;
   std::uint64_t alloc_count = 0;
   for (std::size_t r = 0; r < n_runs; ++r) {
     RunSummary run;
@@ -125,7 +133,7 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
     std::vector<std::vector<double>> rates(k_count), early(k_count);
     std::vector<std::vector<double>> it_rates;
     std::vector<double> it_rewards;
-    double alloc_sum = 0.0;
+    double alloc_sum = 0.0, alloc_cpu_sum = 0.0;
     for (std::uint64_t m = 0; m < options.iterations; ++m) {
       const SimulationResult& res = results[r * options.iterations + m];
       run.wall_seconds += res.wall_seconds;
@@ -140,6 +148,7 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
         reward += rec.reward;
         run.reward_curve[e] += rec.reward / static_cast<double>(options.iterations);
         alloc_sum += rec.allocation_seconds;
+        alloc_cpu_sum += rec.allocation_cpu_seconds;
         run.fallbacks += rec.fell_back ? 1 : 0;
         run.replans += rec.replanned ? 1 : 0;
         auto& window = run.shares[e / window_length];
@@ -178,13 +187,17 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
     run.reward_per_episode_mean = mean(it_rewards);
     const double n_episodes = static_cast<double>(options.iterations * options.episodes);
     run.allocation_seconds_mean = n_episodes > 0 ? alloc_sum / n_episodes : 0.0;
+    run.allocation_cpu_seconds_mean = n_episodes > 0 ? alloc_cpu_sum / n_episodes : 0.0;
     alloc_total += alloc_sum;
+    alloc_cpu_total += alloc_cpu_sum;
     alloc_count += options.iterations * options.episodes;
     out.iteration_rates.push_back(std::move(it_rates));
     out.iteration_rewards.push_back(std::move(it_rewards));
     out.runs.push_back(std::move(run));
   }
   out.allocation_seconds_total = alloc_total;
+  out.allocation_cpu_seconds_total = alloc_cpu_total;
+  out.cpu_seconds = process_cpu_seconds() - cpu0;
   out.allocation_seconds_mean = alloc_count ? alloc_total / static_cast<double>(alloc_count) : 0.0;
   out.wall_seconds = seconds_since(t0);
   return out;
@@ -211,12 +224,14 @@ std::vector<CaseTwoPoint> run_case_two(const mdp::Scenario& scenario, const Case
     CaseTwoPoint p;
     p.factor = factor;
     p.robots = setup.robot_names.size();
-    std::vector<double> times;
+    std::vector<double> times, cpu;
     for (const EpisodeRecord& rec : res.episodes) {
       times.push_back(rec.allocation_seconds);
+      cpu.push_back(rec.allocation_cpu_seconds);
       p.fallbacks += rec.fell_back ? 1 : 0;
     }
     p.allocation_seconds_mean = mean(times);
+    p.allocation_cpu_seconds_mean = mean(cpu);
     if (!times.empty()) {
       std::sort(times.begin(), times.end());
       p.allocation_seconds_median = times[times.size() / 2];
@@ -271,11 +286,12 @@ std::string shares_csv(const CaseOneResult& result) {
 
 std::string case_two_csv(const std::vector<CaseTwoPoint>& points) {
   std::string out =
-      "factor,robots,allocation_seconds_mean,allocation_seconds_median,allocation_seconds_max,"
-      "fallbacks,wall_seconds\n";
+      "factor,robots,allocation_seconds_mean,allocation_cpu_seconds_mean,allocation_seconds_median,"
+      "allocation_seconds_max,fallbacks,wall_seconds\n";
   for (const CaseTwoPoint& p : points)
-    out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{},{:.3f}\n", p.factor, p.robots,
-                       p.allocation_seconds_mean, p.allocation_seconds_median,
+    out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.3f}\n", p.factor, p.robots,
+                       p.allocation_seconds_mean, p.allocation_cpu_seconds_mean,
+                       p.allocation_seconds_median,
                        p.allocation_seconds_max, p.fallbacks, p.wall_seconds);
   return out;
 }
@@ -286,9 +302,10 @@ std::string case_one_summary(const CaseOneResult& result) {
                                 result.task_names.size());
   for (const RunSummary& run : result.runs) {
     out += fmt::format("\n{} lower bounds: reward per episode {:.3f} (mean over iterations); "
-                       "allocation {:.3f} ms/episode; {} fallbacks to static\n",
+                       "allocation {:.3f} ms/episode wall, {:.3f} ms CPU; {} fallbacks to static\n",
                        bound_kind_name(run.bounds), run.reward_per_episode_mean,
-                       run.allocation_seconds_mean * 1e3, run.fallbacks);
+                       run.allocation_seconds_mean * 1e3, run.allocation_cpu_seconds_mean * 1e3,
+                       run.fallbacks);
     for (const TaskRate& t : run.tasks)
       out += fmt::format("  {:<8} P_k={:.2f}  rate {:.4f} ± {:.4f} (min {:.4f}){}  first {}: {:.4f} ± {:.4f}\n",
                          t.name, t.threshold, t.rate_mean, t.rate_std, t.min_rate,
@@ -306,9 +323,12 @@ std::string case_one_summary(const CaseOneResult& result) {
       }
     }
   }
-  out += fmt::format("\nwall {:.2f} s on {} thread(s); allocation {:.2f} s in total ({:.3f} ms mean)\n",
-                     result.wall_seconds, result.threads, result.allocation_seconds_total,
-                     result.allocation_seconds_mean * 1e3);
+  out += fmt::format(
+      "\nwall {:.2f} s on {} thread(s), CPU {:.2f} s; allocation CPU {:.2f} s ({:.0f} % of CPU), "
+      "allocation wall {:.2f} s summed over threads ({:.3f} ms mean per episode)\n",
+      result.wall_seconds, result.threads, result.cpu_seconds, result.allocation_cpu_seconds_total,
+      result.cpu_seconds > 0 ? 100.0 * result.allocation_cpu_seconds_total / result.cpu_seconds : 0.0,
+      result.allocation_seconds_total, result.allocation_seconds_mean * 1e3);
   return out;
 }
 

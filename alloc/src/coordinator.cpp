@@ -2,6 +2,7 @@
 #include "twtlkit/alloc/coordinator.hpp"
 
 #include <algorithm>
+#include <ctime>
 
 #include "twtlkit/verify/confidence.hpp"
 
@@ -72,6 +73,12 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
   return problem;
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 AllocationDecision Coordinator::allocate(const std::vector<RobotStats>& stats) {
   AllocationDecision d;
   d.robots.reserve(stats.size());
@@ -81,7 +88,9 @@ AllocationDecision Coordinator::allocate(const std::vector<RobotStats>& stats) {
   const Allocation* warm =
       options_.warm_start && previous_ && previous_robots_ == d.robots ? &*previous_ : nullptr;
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
   auto elapsed = [&] {
+    d.solve_cpu_seconds = thread_cpu_seconds() - c0;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
 

@@ -195,6 +195,7 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
     rec.satisfied.assign(k_count, 0);
     rec.assigned.assign(n_robots, -1);
     rec.allocation_seconds = decision.solve_seconds;
+    rec.allocation_cpu_seconds = decision.solve_cpu_seconds;
     rec.fell_back = decision.fell_back;
 
     // Alg. 2 line 11 for every live robot.
@@ -225,9 +226,11 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
         realized.at(row, task_of[decision.robots[row]]) = 1.0;
       }
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_seconds();
       std::optional<Allocation> again =
           replanner(decision.problem, failed_rows, committed, realized);
       rec.allocation_seconds += seconds_since(t0);
+      rec.allocation_cpu_seconds += thread_cpu_seconds() - c0;
       rec.replanned = true;
       if (again) {
         decision.allocation = std::move(*again);

@@ -58,7 +58,8 @@ struct RunSummary {
   /// executed task (K = unassigned, K+1 = failed).
   std::vector<std::vector<std::vector<double>>> shares;
   std::uint64_t window_length = 0;
-  double allocation_seconds_mean = 0.0;  ///< per episode
+  double allocation_seconds_mean = 0.0;  ///< per episode, wall (incl. waiting for the Ipopt lock)
+  double allocation_cpu_seconds_mean = 0.0;  ///< per episode, CPU time of the solving thread
   std::uint64_t fallbacks = 0;           ///< episodes where adaptive was infeasible
   std::uint64_t replans = 0;
   double wall_seconds = 0.0;             ///< sum of this kind's job times
@@ -73,6 +74,8 @@ struct CaseOneResult {
   std::vector<RunSummary> runs;  ///< one per requested bound kind, in the requested order
   double allocation_seconds_mean = 0.0;  ///< over all runs
   double allocation_seconds_total = 0.0;
+  double allocation_cpu_seconds_total = 0.0;  ///< CPU time in allocation over all runs
+  double cpu_seconds = 0.0;                   ///< CPU time of the whole Case 1 (all threads)
   double wall_seconds = 0.0;
   double setup_seconds = 0.0;
   unsigned threads = 1;
@@ -98,6 +101,7 @@ struct CaseTwoPoint {
   std::size_t factor = 1;
   std::size_t robots = 0;
   double allocation_seconds_mean = 0.0;
+  double allocation_cpu_seconds_mean = 0.0;
   double allocation_seconds_median = 0.0;
   double allocation_seconds_max = 0.0;
   std::uint64_t fallbacks = 0;
@@ -118,7 +122,7 @@ struct CaseTwoPoint {
 [[nodiscard]] std::string rewards_csv(const CaseOneResult& result);
 /// bounds,window_start,window_end,robot,task,share
 [[nodiscard]] std::string shares_csv(const CaseOneResult& result);
-/// factor,robots,allocation_seconds_mean,median,max,fallbacks,wall_seconds
+/// factor,robots,allocation_seconds_mean,allocation_cpu_seconds_mean,median,max,fallbacks,wall
 [[nodiscard]] std::string case_two_csv(const std::vector<CaseTwoPoint>& points);
 /// A short human-readable summary of Case 1 (rates vs thresholds, rewards, who does what at the end).
 [[nodiscard]] std::string case_one_summary(const CaseOneResult& result);

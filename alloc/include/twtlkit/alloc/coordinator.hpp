@@ -59,9 +59,14 @@ struct AllocationDecision {
   Allocation allocation;
   BoundKind used = BoundKind::Adaptive;  ///< which bounds the allocation satisfies
   bool fell_back = false;                ///< adaptive was infeasible, static used (line 6)
-  double solve_seconds = 0.0;            ///< wall time in the solver(s)
+  double solve_seconds = 0.0;            ///< wall time in the solver(s), incl. waiting for Ipopt's lock
+  double solve_cpu_seconds = 0.0;        ///< CPU time of this thread in the solver(s)
   std::vector<std::size_t> robots;       ///< robot index of each problem row (live robots)
 };
+
+/// CPU time consumed by the calling thread (CLOCK_THREAD_CPUTIME_ID), in seconds: unlike wall time
+/// it does not count waiting for the Ipopt lock or for a loaded machine.
+[[nodiscard]] double thread_cpu_seconds();
 
 class Coordinator {
  public:

@@ -65,6 +65,7 @@ struct EpisodeRecord {
   std::vector<std::int16_t> assigned;   ///< N: executed task (K = unassigned, −1 = failed robot)
   double reward = 0.0;                  ///< total undiscounted reward of all robots
   double allocation_seconds = 0.0;      ///< wall time of Alg. 3 lines 4–6 (+ re-planning)
+  double allocation_cpu_seconds = 0.0;  ///< CPU time of the same (no lock waits)
   bool fell_back = false;               ///< adaptive infeasible, static used
   bool replanned = false;               ///< a failure triggered re-planning
 };
