@@ -202,7 +202,7 @@ std::string render_line_chart(const LineChart& chart) {
     out += fmt::format(
         "<line x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"black\"/>"
         "<text x=\"{0:.2f}\" y=\"{3}\" text-anchor=\"middle\">{4:g}</text>\n",
-        px(v), f.y0, f.y0 + 5, f.y0 + 18, v);
+        px(v), f.y0, f.y0 + 5, f.y0 + 18, std::abs(v) < 1e-12 * step ? 0.0 : v);
   out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (f.x0 + f.x1) / 2,
                      kHeight - 15, escape(chart.x_label));
   for (std::size_t i = 0; i < chart.series.size(); ++i) {
