@@ -7,6 +7,7 @@ add_executable(twtlkit
   monitor_command.cpp
   simulate_command.cpp demo_command.cpp plot_svg.cpp
   verify_command.cpp bound_command.cpp audit_command.cpp export_command.cpp
+  allocate_command.cpp
 )
 target_include_directories(twtlkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twtlkit PRIVATE

@@ -69,8 +69,8 @@ int run_audit(const AuditArgs& a) {
   const std::string kind = verify::certificate_kind(*text);
   if (kind == verify::kBoundCertificateKind)
     return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format);
-  // ---- allocation certificates: the alloc helper adds its dispatch here, e.g.
-  //   if (kind == "allocation-certificate") return report_allocation_audit(alloc::audit(...), a.format);
+  // ---- allocation certificates (alloc::audit_allocation_certificate; see allocate_command.cpp)
+  if (kind == "allocation-certificate") return report_allocation_audit(*text, a.file, a.format);
   if (kind.empty()) {
     // Let the bound audit produce the located diagnostic (malformed JSON, missing "kind").
     return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   twtlkit::cli::register_bound(app, context);
   twtlkit::cli::register_audit(app, context);
   twtlkit::cli::register_export(app, context);
+  twtlkit::cli::register_allocate(app, context);
 
   try {
     app.parse(argc, argv);

@@ -134,8 +134,8 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
     if (root.contains("objective")) objective_claim = exact_at(root["objective"], "objective");
     std::optional<double> upper_claim;
     if (root.contains("solver") && root["solver"].is_object() && root["solver"].contains("upper_bound") &&
-        root["solver"]["upper_bound"].is_number())
-      upper_claim = root["solver"]["upper_bound"].get<double>();
+        !root["solver"]["upper_bound"].is_null())
+      upper_claim = detail::to_double(exact_at(root["solver"]["upper_bound"], "solver.upper_bound"));
 
     // ---- the checks, in order; findings name the first violated claim first.
     auto& f = report.findings;
@@ -248,7 +248,8 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
                            std::to_string(report.adaptive_checked) + " adaptive and " +
                            std::to_string(report.static_checked) + " static provenances");
     if (root.contains("solver") && root["solver"].is_object())
-      report.notes.push_back("solver claims (mode, status, gap) are reported, not verified: " + root["solver"].dump());
+      report.notes.push_back("solver claims (mode, status, gap) are reported, not verified: " +
+                             detail::exact_json_dump(root["solver"], -1));
     report.valid = f.empty();
   } catch (const Malformed& m) {
     return malformed(m.message);

@@ -49,6 +49,8 @@ R rat(const std::string& s) {
 std::string text_of(const J& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
 
 // Independent validity oracle for the fields the mutations touch.
+double rat_double(const J& j) { return static_cast<double>(rat(text_of(j))); }
+
 bool oracle_valid(const J& c) {
   const std::size_t k_count = c["tasks"].size(), n = c["robots"].size();
   for (const auto& t : c["tasks"]) {
@@ -71,6 +73,9 @@ bool oracle_valid(const J& c) {
     }
   }
   if (objective != rat(text_of(c["objective"]))) return false;
+  if (c["solver"]["upper_bound"].is_number() &&
+      c["solver"]["upper_bound"].get<double>() < static_cast<double>(objective) - 1e-6)
+    return false;
   for (std::size_t k = 0; k < k_count; ++k) {
     R prod = 1;
     for (std::size_t i = 0; i < n; ++i)
@@ -195,6 +200,7 @@ TEST(Certificate, SingleFieldMutationsAreCaughtExactlyWhenTheyBreakAConstraint) 
     add("threshold-0.05 " + std::to_string(k), [&](J& c) { shift(c["tasks"][k]["threshold"], R(-5, 100)); });
     add("threshold=1 " + std::to_string(k), [&](J& c) { c["tasks"][k]["threshold"] = "1"; });
   }
+  add("upper_bound below objective", [&](J& c) { c["solver"]["upper_bound"] = rat_double(c["objective"]) - 0.5; });
   add("objective+1e-20", [&](J& c) { shift(c["objective"], R(1, I("100000000000000000000"))); });
   add("negative entry", [&](J& c) {
     shift(c["allocation"][0][0], R(-2));
