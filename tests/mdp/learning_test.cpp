@@ -1,5 +1,6 @@
 // Tests of the learning primitives against hand-computed fixed points.
 #include "twtlkit/mdp/learning.hpp"
+#include "twtlkit/mdp/simulator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -195,6 +196,44 @@ TEST(Sampling, UniformIndexAndDiscrete) {
   const double u = uniform01(rng);
   EXPECT_GE(u, 0.0);
   EXPECT_LT(u, 1.0);
+}
+
+}  // namespace
+}  // namespace twtlkit::mdp
+
+// ---- the simulator samples the true dynamics only
+
+
+namespace twtlkit::mdp {
+namespace {
+
+TEST(Simulator, SamplesTrueProbabilitiesAndReportsReward) {
+  MdpBuilder b({"go", "stay"}, {}, 0.25);
+  const MdpState s0 = b.add_state({}, "s0");
+  const MdpState s1 = b.add_state({}, "s1");
+  // go from s0: intended s1 (true 0.8), slip back to s0 (true 0.2); stay is a self-loop.
+  b.add_choice(s0, Action(0), 2.5, {s1, s0}, {s1});
+  b.add_choice(s0, Action(1), 0.0, {s0}, {s0});
+  b.add_choice(s1, Action(1), 1.0, {s1}, {s1});
+  const LabeledMdp m = std::move(b).build();
+  const TrueDynamics truth(m, {0.8, 0.2, 1.0, 1.0});
+  const World world{&m, &truth};
+  Rng rng = make_stream(3, 0, 0);
+  const int n = 40000;
+  int moved = 0;
+  for (int i = 0; i < n; ++i) {
+    const StepOutcome o = simulate_step(world, s0, Action(0), rng);
+    EXPECT_EQ(o.reward, 2.5);
+    moved += o.next == s1 ? 1 : 0;
+  }
+  // Binomial(n, 0.8): 5 standard deviations.
+  EXPECT_NEAR(moved, 0.8 * n, 5 * std::sqrt(n * 0.8 * 0.2));
+  EXPECT_EQ(simulate_step(world, s1, Action(1), rng).next, s1);
+  EXPECT_THROW((void)simulate_step(world, s1, Action(0), rng), std::invalid_argument);
+  // Same stream, same trajectory.
+  Rng a = make_stream(3, 1, 1), c = make_stream(3, 1, 1);
+  for (int i = 0; i < 100; ++i)
+    ASSERT_EQ(simulate_step(world, s0, Action(0), a).next, simulate_step(world, s0, Action(0), c).next);
 }
 
 }  // namespace
