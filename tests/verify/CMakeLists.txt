@@ -5,4 +5,5 @@ twtlkit_test(verify_tests
     interval_model_test.cpp
     reachability_test.cpp
     sha256_test.cpp
-  DEPS twtlkit::verify CGAL::CGAL nlohmann_json::nlohmann_json)
+    bound_test.cpp
+  DEPS twtlkit::verify twtlkit::mdp twtlkit::automata CGAL::CGAL nlohmann_json::nlohmann_json)

@@ -117,11 +117,26 @@ ExactReachabilityResult exact_robust_reachability(const IntervalModel& model,
   snapshot(0);
 
   std::vector<std::uint32_t> order;
+  // A state none of whose successors changed value in the last step keeps its value and choice.
+  std::vector<char> changed(n, 1), changed_next(n, 0);
   for (std::uint32_t h = 1; h <= result.max_horizon; ++h) {
     for (std::uint32_t s = 0; s < n; ++s) {
       const std::uint32_t c0 = model.choice_begin(ModelState(s));
       const std::uint32_t c1 = model.choice_end(ModelState(s));
+      changed_next[s] = 0;
       if (goal[s] || c0 == c1) continue;
+      if (h > 1) {
+        bool dirty = false;
+        for (std::uint32_t t = model.row_begin(c0); t < model.row_end(c1 - 1) && !dirty; ++t)
+          dirty = changed[model.target(t).index()] != 0;
+        if (!dirty) {
+          next[s] = prev[s];
+          if (record_policy)
+            result.policy[static_cast<std::size_t>(h - 1) * n + s] =
+                result.policy[static_cast<std::size_t>(h - 2) * n + s];
+          continue;
+        }
+      }
       Rational best;
       std::uint32_t best_choice = std::numeric_limits<std::uint32_t>::max();
       for (std::uint32_t c = c0; c < c1; ++c) {
@@ -155,10 +170,12 @@ ExactReachabilityResult exact_robust_reachability(const IntervalModel& model,
           best_choice = c;
         }
       }
+      changed_next[s] = best != prev[s];
       next[s] = best;
       if (record_policy) result.policy[static_cast<std::size_t>(h - 1) * n + s] = best_choice;
     }
     std::swap(prev, next);
+    std::swap(changed, changed_next);
     snapshot(h);
   }
   return result;

@@ -116,12 +116,40 @@ BuildResult IntervalModelBuilder::build() {
       return result;
     }
   }
-  std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+  auto row_less = [](const Entry& a, const Entry& b) {
+    if (a.from != b.from) return a.from < b.from;
+    return a.action < b.action;
+  };
+  auto full_less = [](const Entry& a, const Entry& b) {
     if (a.from != b.from) return a.from < b.from;
     if (a.action != b.action) return a.action < b.action;
     if (a.to != b.to) return a.to < b.to;
     return a.order < b.order;
-  });
+  };
+  // Builders usually add rows contiguously (product models do): then only the tiny rows need
+  // sorting by target.
+  bool rows_contiguous = true;
+  for (std::size_t k = 1; k < entries_.size() && rows_contiguous; ++k)
+    rows_contiguous = !row_less(entries_[k], entries_[k - 1]);
+  if (rows_contiguous) {
+    std::size_t b = 0;
+    while (b < entries_.size()) {
+      std::size_t e = b + 1;
+      while (e < entries_.size() && !row_less(entries_[b], entries_[e])) ++e;
+      for (std::size_t k = b + 1; k < e; ++k) {  // insertion sort within the row
+        const Entry x = entries_[k];
+        std::size_t j = k;
+        while (j > b && full_less(x, entries_[j - 1])) {
+          entries_[j] = entries_[j - 1];
+          --j;
+        }
+        entries_[j] = x;
+      }
+      b = e;
+    }
+  } else {
+    std::sort(entries_.begin(), entries_.end(), full_less);
+  }
 
   // Memo of exact row-sum decisions keyed by the multiset of endpoint ids (product models
   // repeat a handful of row shapes many times).

@@ -142,7 +142,9 @@ ProductIntervalModel build(const mdp::ProductMdp& product, const mdp::LabeledMdp
   }
 
   IntervalModelBuilder b(policy ? ModelType::Idtmc : ModelType::Imdp);
-  b.reserve(order.size(), order.size() * 4);
+  std::size_t transitions = 0;
+  for (auto p : order) visit_choices(p, [&](mdp::ProductChoice c) { transitions += product.successors(c).size(); });
+  b.reserve(order.size(), transitions);
   for (auto p : order) {
     out.model_of[p.index()] = b.add_state(product_state_name(product, mdp, p));
     out.product_of.push_back(p);

@@ -150,29 +150,56 @@ double row_value(Successor* s, std::size_t d, bool nature_min, double* suffix) {
     result.policy.assign(static_cast<std::size_t>(result.max_horizon) * n,
                          std::numeric_limits<std::uint32_t>::max());
 
+  // changed[s]: V_{h−1}(s) ≠ V_{h−2}(s). A state none of whose successors changed keeps its value
+  // (and its choice): the row computation is a pure function of the successors' values.
+  std::vector<char> changed(n, 1), changed_next(n, 0);
   for (std::uint32_t h = 1; h <= result.max_horizon; ++h) {
     std::uint32_t* policy_row =
         options.record_policy ? result.policy.data() + static_cast<std::size_t>(h - 1) * n : nullptr;
+    const std::uint32_t* policy_prev =
+        policy_row && h > 1 ? policy_row - n : nullptr;
     for (std::uint32_t s = 0; s < n; ++s) {
+      changed_next[s] = 0;
       if (goal[s] || groups[s] == groups[s + 1]) continue;  // keeps its value
+      if (h > 1) {
+        bool dirty = false;
+        for (std::uint32_t t = rows[groups[s]]; t < rows[groups[s + 1]] && !dirty; ++t)
+          dirty = changed[cols[t]] != 0;
+        if (!dirty) {
+          next[s] = prev[s];
+          if (policy_row) policy_row[s] = policy_prev[s];
+          continue;
+        }
+      }
       double best = 0.0;
       std::uint32_t best_choice = std::numeric_limits<std::uint32_t>::max();
       for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) {
         const std::uint32_t b = rows[c];
         const std::size_t d = rows[c + 1] - b;
-        for (std::size_t k = 0; k < d; ++k)
-          buffer[k] = Successor{prev[cols[b + k]], lo[b + k], hi[b + k]};
-        const double v = row_value(buffer.data(), d, nature_min, suffix.data());
-        if (best_choice == std::numeric_limits<std::uint32_t>::max() ||
-            (ctrl_max ? v > best : v < best)) {
+        double vmin = prev[cols[b]];
+        double vmax = vmin;
+        for (std::size_t k = 0; k < d; ++k) {
+          const double v = prev[cols[b + k]];
+          buffer[k] = Successor{v, lo[b + k], hi[b + k]};
+          vmin = std::min(vmin, v);
+          vmax = std::max(vmax, v);
+        }
+        const bool have = best_choice != std::numeric_limits<std::uint32_t>::max();
+        // The row value lies in [vmin, vmax]: skip choices that cannot beat the best so far
+        // (ties keep the earlier choice, as below).
+        if (have && (ctrl_max ? vmax <= best : vmin >= best)) continue;
+        const double v = vmin == vmax ? vmin : row_value(buffer.data(), d, nature_min, suffix.data());
+        if (!have || (ctrl_max ? v > best : v < best)) {
           best = v;
           best_choice = c;
         }
       }
       next[s] = best;
+      changed_next[s] = best != prev[s];
       if (policy_row) policy_row[s] = best_choice;
     }
     std::swap(prev, next);
+    std::swap(changed, changed_next);
     // Goal and choice-less states hold the same value in both buffers, so no copy is needed.
     snapshot(h, prev);
   }
