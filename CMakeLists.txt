@@ -31,7 +31,9 @@ find_package(Threads REQUIRED)
 # ---- common compile settings
 add_library(twtlkit_warnings INTERFACE)
 target_compile_options(twtlkit_warnings INTERFACE -Wall -Wextra -Wpedantic
-  $<$<BOOL:${TWTLKIT_WERROR}>:-Werror>)
+  $<$<BOOL:${TWTLKIT_WERROR}>:-Werror>
+  # GCC 12 reports false -Wrestrict on `"literal" + std::string` at -O2/-O3 (GCC bug 105651).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # twtlkit_module(NAME SOURCES ... DEPS ... PRIVATE_DEPS ...)
 # One static library per module, public headers under NAME/include/twtlkit/NAME/.
