@@ -5,7 +5,8 @@ function(twtlkit_bench name)
   target_link_libraries(${name} PRIVATE ${B_DEPS} benchmark::benchmark twtlkit_warnings)
   target_compile_features(${name} PRIVATE cxx_std_20)
 endfunction()
-# One twtlkit_bench() per module, added as the modules land.
+# One twtlkit_bench() per module.
+twtlkit_bench(logic_bench SOURCES logic_bench.cpp DEPS twtlkit::logic)
 twtlkit_bench(mdp_bench SOURCES mdp_bench.cpp DEPS twtlkit::mdp)
 target_compile_definitions(mdp_bench PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 twtlkit_bench(automata_bench SOURCES automata_bench.cpp DEPS twtlkit::automata twtlkit::logic)
