@@ -5,6 +5,7 @@
 #include <cmath>
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "static_bounds.hpp"
@@ -46,7 +47,7 @@ SimulationSetup build_setup(const mdp::Scenario& scenario) {
       for (std::size_t k = 0; k < dfas.size(); ++k) {
         TaskModel tm{mdp::build_product(model->grid->mdp, dfas[k]), {}, {}, {}};
         tm.policy = mdp::pi_eps_policy(tm.product);  // Alg. 1 lines 3–6
-        tm.static_bound = static_bounds_from_every_start(tm.product, tm.policy,
+        tm.static_bound = static_bounds_from_every_start(tm.product, model->grid->mdp, tm.policy,
                                                          scenario.episode_length);
         tm.bound_provenance = "static: robust reachability within T = " +
                               std::to_string(scenario.episode_length) +
@@ -81,12 +82,25 @@ mdp::Scenario duplicate_robots(const mdp::Scenario& scenario, std::size_t factor
   return out;
 }
 
+namespace {
+/// Serializes whole solver calls of the simulation. alloc's own Ipopt lock covers Initialize and
+/// OptimizeTNLP, but the IpoptApplication (and its MUMPS instance) is created before and destroyed
+/// after that lock, and MUMPS's init/terminate are not thread-safe either: with two threads a run
+/// aborted inside DMUMPS ("MPI_ABORT called"). Holding this lock around the whole call avoids it.
+std::mutex& solver_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
 AllocationSolver stochastic_solver(SolveOptions base) {
   base.mode = Mode::Stochastic;
   return [base](const AllocationProblem& problem, const Allocation* warm) {
     SolveOptions o = base;
     if (warm) o.warm_start = *warm;
+    std::unique_lock lock(solver_mutex());
     AllocationResult r = solve_allocation(problem, o);
+    lock.unlock();
     SolveReply reply;
     reply.feasible = r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible;
     reply.message = r.message;
@@ -149,7 +163,9 @@ Replanner stochastic_replanner(SolveOptions base) {
     }
     const AllocationProblem sub =
         make_problem(problem.name + "-replan", task_names, thresholds, robots, value, lower);
+    std::unique_lock lock(solver_mutex());
     const AllocationResult r = solve_allocation(sub, base);
+    lock.unlock();
     if (r.status != SolveStatus::Optimal && r.status != SolveStatus::Feasible) return std::nullopt;
     for (std::size_t j = 0; j < free_rows.size(); ++j)
       for (std::size_t k = 0; k <= k_count; ++k) out.at(free_rows[j], k) = r.allocation.at(j, k);

@@ -1,11 +1,8 @@
 #pragma once
 // Private to the simulation: the static lower bound of Alg. 2 line 6 for every start cell, i.e. the
 // minimum over all transition probabilities consistent with Assumption 1 for ε_i of the probability
-// of reaching F⊗ within T steps under π^ε, from each initial product state. Built as an interval
-// DTMC (intended successor [1 − ε_i, 1], other support states [0, ε_i]; with several intended
-// successors — only possible for ε_i ≥ 1/2 — each intended one gets [0, 1], which is looser but
-// still sound) and solved by verify::robust_reachability (sound directed rounding).
-// O(T · product transitions · log d).
+// of reaching F⊗ within T steps under π^ε, from each initial product state — verify's
+// static_lower_bound (sound directed rounding) over every start. O(T · product transitions · log d).
 
 #include <cstdint>
 #include <vector>
@@ -18,6 +15,7 @@ namespace twtlkit::alloc {
 /// Per MDP state s: the sound static lower bound from product.initial_state(s) within `horizon`
 /// steps (0 when s has no initial product state).
 [[nodiscard]] std::vector<double> static_bounds_from_every_start(const mdp::ProductMdp& product,
+                                                                 const mdp::LabeledMdp& mdp,
                                                                  const mdp::Policy& policy,
                                                                  std::uint64_t horizon);
 
