@@ -20,7 +20,7 @@
 #include "io.hpp"
 #include "plot_svg.hpp"
 #include "twtlkit/alloc/case_study.hpp"
-#include "twtlkit/alloc/instance_io.hpp"
+#include "twtlkit/alloc/certificate.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
 
 namespace twtlkit::cli {
@@ -196,26 +196,18 @@ std::string table_text(const alloc::CaseOneResult& r) {
   return out;
 }
 
-std::string certificate_json(alloc::BoundKind kind, std::uint64_t iteration, std::uint64_t episode,
-                             const alloc::AllocationDecision& d) {
-  // The allocation problem in the instance format (exact texts and provenance), the allocation
-  // (exact dyadic doubles written with 17 significant digits round-trip) and what was used.
-  nlohmann::json j;
-  j["kind"] = "twtlkit-simulation-allocation";
-  j["run_bounds"] = alloc::bound_kind_name(kind);
-  j["bounds_used"] = alloc::bound_kind_name(d.used);
-  j["fell_back"] = d.fell_back;
-  j["iteration"] = iteration;
-  j["episode"] = episode;
-  j["instance"] = nlohmann::json::parse(alloc::write_instance(d.problem));
-  nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t i = 0; i < d.allocation.robots; ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (std::size_t k = 0; k < d.allocation.columns; ++k) row.push_back(d.allocation.at(i, k));
-    rows.push_back(std::move(row));
-  }
-  j["allocation"] = std::move(rows);
-  return j.dump(2) + "\n";
+std::string certificate_json(const alloc::AllocationDecision& d) {
+  // alloc's allocation certificate (exact rationals and provenance), so `twtlkit audit` re-checks
+  // it; the file name records the run, iteration and episode.
+  alloc::AllocationResult r;
+  r.status = alloc::SolveStatus::Feasible;
+  r.mode = alloc::Mode::Stochastic;
+  r.allocation = d.allocation;
+  r.objective = alloc::objective_value(d.problem, d.allocation);
+  r.solve_seconds = d.solve_seconds;
+  r.message = std::string("bi-level loop: solved with the ") + alloc::bound_kind_name(d.used) +
+              " lower bounds" + (d.fell_back ? " (adaptive were infeasible)" : "");
+  return alloc::write_allocation_certificate(d.problem, r);
 }
 
 }  // namespace
@@ -290,7 +282,7 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
           join(dir / "certificates",
                fmt::format("{}-it{:02}-ep{:05}.json", alloc::bound_kind_name(kind), it, e));
       std::string error;
-      if (write_text(path, certificate_json(kind, it, e, d), req.force, error)) ++certificates_written;
+      if (write_text(path, certificate_json(d), req.force, error)) ++certificates_written;
       else if (certificate_error.empty()) certificate_error = error;
     };
   }
