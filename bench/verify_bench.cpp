@@ -14,6 +14,8 @@
 #include <sys/resource.h>
 
 #include <fstream>
+#include <set>
+#include <tuple>
 #include <sstream>
 #include <string>
 
@@ -146,10 +148,21 @@ void PaperScenario(benchmark::State& state) {
   for (std::size_t t = 0; t < sc.robot_types.size(); ++t) grids.push_back(mdp::build_grid_model(sc, t));
   std::vector<automata::Dfa> dfas;
   for (const auto& task : sc.tasks) dfas.push_back(automata::to_dfa(*task.formula));
+  // Robots whose knowledge (mobility, ε_i; the grid model's intended sets also depend on ε) and
+  // task coincide get the same bound from every start cell: it is computed once per class
+  // (the paper's 8 robots fall into 2 classes; rewards do not enter the bound).
+  auto knowledge = [&](const mdp::Robot& r) {
+    const auto& t = sc.robot_types[r.type];
+    return std::make_tuple(t.mobility, t.epsilon, t.epsilon_estimate);
+  };
   double sum = 0;
+  std::size_t computed = 0;
   for (auto _ : state) {
     sum = 0;
+    computed = 0;
+    std::set<decltype(knowledge(sc.robots[0]))> done;
     for (const auto& robot : sc.robots) {
+      if (!done.insert(knowledge(robot)).second) continue;
       const mdp::GridModel& grid = grids[robot.type];
       std::vector<mdp::MdpState> starts;
       for (std::uint32_t s = 0; s < grid.mdp.num_states(); ++s) starts.emplace_back(s);
@@ -162,10 +175,12 @@ void PaperScenario(benchmark::State& state) {
         const auto b = verify::static_lower_bound(product, grid.mdp, pi, eps,
                                                   static_cast<std::uint32_t>(sc.episode_length), starts);
         sum += b.starts[0].pi_eps + b.starts[0].robust_optimal;
+        ++computed;
       }
     }
     benchmark::DoNotOptimize(sum);
   }
+  state.counters["robot_task_classes"] = static_cast<double>(computed);
   state.counters["robots"] = static_cast<double>(sc.robots.size());
   state.counters["tasks"] = static_cast<double>(sc.tasks.size());
 }

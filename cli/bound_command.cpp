@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +51,7 @@ struct Row {
   verify::StaticBound bound;
   std::size_t product_states = 0, product_transitions = 0, dfa_states = 0;
   double ms = 0;
+  std::string same_as;  ///< robot whose identical computation this row reuses
 };
 
 std::optional<mdp::Cell> parse_cell(std::string text) {
@@ -131,10 +133,26 @@ int run_bound(const BoundArgs& a) {
       const std::size_t type = sc.robots[r].type;
       if (!grids.count(type)) grids[type] = std::make_unique<mdp::GridModel>(mdp::build_grid_model(sc, type));
     }
+    // Robots with the same knowledge (mobility, ε, ε_i — rewards do not enter the bound), task
+    // and start get the same bound: compute it once and reuse it.
+    std::map<std::tuple<int, double, double, std::size_t, std::int32_t, std::int32_t>, std::size_t> computed;
     for (std::size_t r : robots) {
       const mdp::GridModel& grid = *grids[sc.robots[r].type];
-      const verify::ExactNumber eps = verify::exact_epsilon(sc.robot_types[sc.robots[r].type].epsilon_estimate);
+      const auto& type = sc.robot_types[sc.robots[r].type];
+      const verify::ExactNumber eps = verify::exact_epsilon(type.epsilon_estimate);
       for (std::size_t t : tasks) {
+        const mdp::Cell key_cell = all_cells ? mdp::Cell{-1, -1} : (from_cell ? *from_cell : sc.robots[r].start);
+        const auto key = std::make_tuple(static_cast<int>(type.mobility), type.epsilon, type.epsilon_estimate,
+                                         t, key_cell.row, key_cell.col);
+        if (const auto it = computed.find(key); it != computed.end()) {
+          Row copy = rows[it->second];
+          copy.same_as = sc.robots[copy.robot].id;
+          copy.robot = r;
+          copy.ms = 0;
+          rows.push_back(std::move(copy));
+          continue;
+        }
+        computed.emplace(key, rows.size());
         const auto t0 = std::chrono::steady_clock::now();
         Row row;
         row.robot = r;
@@ -193,7 +211,9 @@ int run_bound(const BoundArgs& a) {
           << ", \"product_states\": " << row.product_states
           << ", \"product_transitions\": " << row.product_transitions
           << ", \"dtmc_states\": " << row.bound.dtmc_states << ", \"imdp_states\": " << row.bound.imdp_states
-          << ", \"time_ms\": " << row.ms << ", \"cells\": [";
+          << ", \"time_ms\": " << row.ms;
+      if (!row.same_as.empty()) out << ", \"same_as\": " << nlohmann::json(row.same_as).dump();
+      out << ", \"cells\": [";
       for (std::size_t c = 0; c < row.cells.size(); ++c) {
         const auto& b = row.bound.starts[c];
         out << (c ? ", " : "") << "{\"cell\": [" << row.cells[c].row << ", " << row.cells[c].col << "]";
@@ -223,7 +243,8 @@ int run_bound(const BoundArgs& a) {
           std::cout << std::setw(10) << (gain >= 0 ? "+" : "") + fixed(gain, 6);
         }
         std::cout << std::setw(23) << (std::to_string(row.product_states) + "/" + std::to_string(row.product_transitions))
-                  << std::fixed << std::setprecision(2) << row.ms << "\n";
+                  << std::fixed << std::setprecision(2) << row.ms
+                  << (row.same_as.empty() ? "" : " (= " + row.same_as + ")") << "\n";
         std::cout.unsetf(std::ios::fixed);
       }
     } else {
