@@ -51,7 +51,7 @@ std::string issue_8x8_yaml() {
   for (int r = 0; r < 8; ++r) {
     y << "  - \"";
     for (int c = 0; c < 8; ++c) {
-      std::string code = ".";
+      const char* code = ".";
       if ((r >= 4 && r <= 5 && c <= 1) || (r >= 2 && r <= 4 && c >= 3 && c <= 5)) code = "#";
       if (r == 5 && c == 6) code = "P";
       if (r == 7 && c == 1) code = "D1";
@@ -76,7 +76,7 @@ std::string open_grid_yaml(int n) {
   for (int r = 0; r < n; ++r) {
     y << "  - \"";
     for (int c = 0; c < n; ++c) {
-      std::string code = ".";
+      const char* code = ".";
       if (r == n / 2 && c == 0) code = "P";
       if (r == n / 2 && c == n / 2) code = "D";
       if (r == 0 && c == 0) code = "B";
