@@ -78,14 +78,16 @@ void BM_Case2Warm(benchmark::State& state) {
   auto prev = solve_allocation(episodes[0], o);
   std::size_t e = 1;
   AllocationResult r;
+  std::size_t last = 1;
   for (auto _ : state) {
     SolveOptions w = o;
     if (!prev.allocation.p.empty()) w.warm_start = prev.allocation;
     r = solve_allocation(episodes[e], w);
     prev = r;
+    last = e;
     e = e + 1 == episodes.size() ? 1 : e + 1;
   }
-  report(state, episodes[1], r);
+  report(state, episodes[last], r);
 }
 BENCHMARK(BM_Case2Warm)->DenseRange(1, 6)->ArgName("copies")->Unit(benchmark::kMillisecond);
 

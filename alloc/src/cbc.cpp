@@ -3,6 +3,7 @@
 // with strong cuts, presolve and heuristics; the cover rows are knapsack constraints for which its
 // cut generators are made. The exactness of the final answer is checked outside (solve.cpp).
 #include <CbcModel.hpp>
+#include <CbcSolver.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
 
@@ -53,14 +54,15 @@ MilpOutcome cbc_solve(const AllocationProblem& problem, const std::vector<double
   solver.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
   for (int j = 0; j < num_cols; ++j) solver.setInteger(j);
   CbcModel model(solver);
-  model.setLogLevel(0);
+  // The standard Cbc driver (CbcMain1) with its default cut generators (knapsack covers, Gomory,
+  // probing, …) and heuristics; a bare CbcModel::branchAndBound has none and branches far more.
+  CbcSolverUsefulData data;
+  CbcMain0(model, data);
+  const std::string seconds = std::to_string(std::max(0.01, time_limit));
+  const char* argv[] = {"twtlkit", "-log", "0", "-slog", "0", "-sec", seconds.c_str(), "-ratioGap", "0",
+                        "-allowableGap", "1e-9", "-solve", "-quit"};
   model.messageHandler()->setLogLevel(0);
-  model.solver()->messageHandler()->setLogLevel(0);
-  model.setMaximumSeconds(std::max(0.01, time_limit));
-  model.setAllowableGap(1e-9);
-  model.setAllowableFractionGap(1e-12);
-  model.setAllowablePercentageGap(1e-10);
-  model.branchAndBound();
+  CbcMain1(static_cast<int>(sizeof argv / sizeof argv[0]), argv, model, [](CbcModel*, int) { return 0; }, data);
   out.nodes = static_cast<std::uint64_t>(model.getNodeCount());
   if (model.isProvenInfeasible()) {
     out.status = MilpOutcome::Status::Infeasible;
