@@ -7,6 +7,7 @@
 // reported (and certified); --policy restricts to one. Displayed decimals are rounded down.
 // Exit: 0 ok, 1 bad scenario, 2 bad usage / unreadable file.
 #include <chrono>
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -52,6 +53,7 @@ struct Row {
   std::size_t product_states = 0, product_transitions = 0, dfa_states = 0;
   double ms = 0;
   std::string same_as;  ///< robot whose identical computation this row reuses
+  std::size_t origin = SIZE_MAX;  ///< index of that row
 };
 
 std::optional<mdp::Cell> parse_cell(std::string text) {
@@ -147,6 +149,10 @@ int run_bound(const BoundArgs& a) {
         if (const auto it = computed.find(key); it != computed.end()) {
           Row copy = rows[it->second];
           copy.same_as = sc.robots[copy.robot].id;
+          copy.origin = it->second;
+          // The models stay with the original row (the certificate refers to them).
+          copy.bound.dtmc.reset();
+          copy.bound.imdp.reset();
           copy.robot = r;
           copy.ms = 0;
           rows.push_back(std::move(copy));
@@ -275,9 +281,12 @@ int run_bound(const BoundArgs& a) {
   if (!a.cert.empty()) {
     verify::CertificateSource source{"scenario", a.scenario, verify::sha256_hex(*text)};
     std::vector<verify::BoundEntry> entries;
-    for (const Row& row : rows) {
+    std::map<std::pair<std::size_t, int>, std::size_t> entry_of;  // (row, policy) → entry
+    for (std::size_t ri = 0; ri < rows.size(); ++ri) {
+      const Row& row = rows[ri];
       for (int which = 0; which < 2; ++which) {
-        const auto& m = which == 0 ? row.bound.dtmc : row.bound.imdp;
+        const Row& owner = row.origin == SIZE_MAX ? row : rows[row.origin];
+        const auto& m = which == 0 ? owner.bound.dtmc : owner.bound.imdp;
         if (!m) continue;
         verify::BoundEntry e;
         e.robot = sc.robots[row.robot].id;
@@ -289,6 +298,8 @@ int run_bound(const BoundArgs& a) {
         e.quantifier = which == 0 ? verify::Quantifier::Min : verify::Quantifier::MaxMin;
         e.model = &m->model;
         e.goal = &m->goal;
+        if (row.origin != SIZE_MAX) e.model_ref = entry_of.at({row.origin, which});
+        else entry_of[{ri, which}] = entries.size();
         for (std::size_t c = 0; c < row.cells.size(); ++c) {
           const auto& b = row.bound.starts[c];
           e.claims.push_back({m->state(b.initial), mdp::to_string(row.cells[c]),

@@ -187,6 +187,25 @@ TEST(Certificate, RoundTripAuditsValidAndRaisedClaimFails) {
   EXPECT_TRUE(ok.claims[0].holds);
   EXPECT_EQ(ok.source.sha256, verify::sha256_hex(kWorld));
 
+  // A third entry reusing the first entry's model by reference (robots with equal knowledge).
+  {
+    auto shared = entries;
+    shared.push_back(entries[0]);
+    shared.back().robot = "r2";
+    shared.back().model_ref = 0;
+    const std::string with_ref = verify::write_bound_certificate(source, shared);
+    EXPECT_NE(with_ref.find("\"model_ref\": 0"), std::string::npos);
+    const auto r = verify::audit_bound_certificate(with_ref, "ref.json");
+    EXPECT_TRUE(r.valid) << (r.findings.empty() ? "" : r.findings[0]);
+    ASSERT_EQ(r.claims.size(), 3u);
+    EXPECT_EQ(r.claims[2].robot, "r2");
+    EXPECT_EQ(r.claims[2].exact, r.claims[0].exact);
+    // A reference forward (or to itself) is malformed.
+    std::string bad_ref = with_ref;
+    bad_ref.replace(bad_ref.find("\"model_ref\": 0"), 14, "\"model_ref\": 2");
+    EXPECT_TRUE(verify::audit_bound_certificate(bad_ref, "ref.json").malformed);
+  }
+
   // Raise the first claim just above the exact value: the audit must fail and name it.
   const auto exact = ok.claims[0].exact;
   const auto raised = verify::exact_add(exact, *verify::parse_exact("1/1000000000000"));

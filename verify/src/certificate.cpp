@@ -1,7 +1,11 @@
 // Bound certificates: writing and the exact audit (see certificate.hpp).
 #include "twtlkit/verify/certificate.hpp"
 
+#include <map>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
+#include <tuple>
 
 #include "model_json_internal.hpp"
 #include "twtlkit/verify/exact_reachability.hpp"
@@ -45,8 +49,13 @@ std::string write_bound_certificate(const CertificateSource& source,
           << ", \"start\": " << quoted(claim.start) << ", \"lower_bound\": " << quoted(claim.lower_bound.text)
           << ", \"lower_bound_decimal\": " << exact_to_decimal(claim.lower_bound, 12) << "}";
     }
-    out << "\n     ],\n     \"model\": " << write_model_json(*b.model, ModelState::invalid(), *b.goal, 5)
-        << "}";
+    if (b.model_ref) {
+      if (*b.model_ref >= i) throw std::invalid_argument("write_bound_certificate: model_ref must name an earlier entry");
+      out << "\n     ],\n     \"model_ref\": " << *b.model_ref << "}";
+    } else {
+      out << "\n     ],\n     \"model\": " << write_model_json(*b.model, ModelState::invalid(), *b.goal, 5)
+          << "}";
+    }
   }
   out << "\n  ]\n}\n";
   return out.str();
@@ -99,34 +108,49 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
   std::vector<std::string> violations;
   std::vector<std::string> row_findings;
   const json& bounds = doc["bounds"];
+  std::vector<std::unique_ptr<ModelFile>> models(bounds.size());
+  std::map<std::tuple<std::size_t, std::uint32_t, int>, std::map<std::uint32_t, ExactNumber>> exact_cache;
   for (std::size_t i = 0; i < bounds.size(); ++i) {
     const std::string where = "/bounds/" + std::to_string(i);
     const json& b = bounds[i];
     if (!b.is_object()) return malformed(&*parsed, where, "a bound entry must be an object");
-    for (const char* key : {"horizon", "quantifier", "claims", "model"})
+    for (const char* key : {"horizon", "quantifier", "claims"})
       if (!b.contains(key)) return malformed(&*parsed, where, std::string("bound entry without '") + key + "'");
+    if (!b.contains("model") && !b.contains("model_ref"))
+      return malformed(&*parsed, where, "bound entry without 'model' (or 'model_ref')");
     const auto horizon = detail::unsigned_value(b["horizon"]);
     if (!horizon || *horizon > 1'000'000)
       return malformed(&*parsed, where + "/horizon", "'horizon' must be an integer in [0, 1000000]");
     const auto quantifier = parse_quantifier(detail::string_value(b["quantifier"]).value_or(""));
     if (!quantifier)
       return malformed(&*parsed, where + "/quantifier", "unknown quantifier (min, max, maxmin, maxmax, minmin, minmax)");
-    auto read = detail::read_model_object(*parsed, text, file, where + "/model", false);
-    if (!read.file) {
-      report.malformed = true;
-      report.diagnostics.insert(report.diagnostics.end(), read.diagnostics.begin(), read.diagnostics.end());
-      report.findings.push_back("bound " + std::to_string(i) + ": " +
-                                (read.diagnostics.empty() ? "bad model" : read.diagnostics[0].message));
-      return report;
+    std::size_t model_index = i;
+    if (!b.contains("model")) {
+      const auto ref = detail::unsigned_value(b["model_ref"]);
+      if (!ref || *ref >= i || !models[*ref])
+        return malformed(&*parsed, where + "/model_ref", "'model_ref' must name an earlier entry that has a model");
+      model_index = static_cast<std::size_t>(*ref);
+    } else {
+      auto read = detail::read_model_object(*parsed, text, file, where + "/model", false);
+      if (!read.file) {
+        report.malformed = true;
+        report.diagnostics.insert(report.diagnostics.end(), read.diagnostics.begin(), read.diagnostics.end());
+        report.findings.push_back("bound " + std::to_string(i) + ": " +
+                                  (read.diagnostics.empty() ? "bad model" : read.diagnostics[0].message));
+        return report;
+      }
+      models[i] = std::make_unique<ModelFile>(std::move(*read.file));
     }
-    const IntervalModel& model = read.file->model;
+    const ModelFile& model_file = *models[model_index];
+    const IntervalModel& model = model_file.model;
     const std::string robot = b.contains("robot") ? detail::string_value(b["robot"]).value_or("") : "";
     const std::string task = b.contains("task") ? detail::string_value(b["task"]).value_or("") : "";
     const std::string label = "bound " + std::to_string(i) +
                               (robot.empty() && task.empty() ? "" : " (robot '" + robot + "', task '" + task + "')");
 
-    // Independent exact re-validation of every interval row.
-    for (auto& f : exact_validate(model)) row_findings.push_back(label + ": " + f);
+    // Independent exact re-validation of every interval row (once per model).
+    if (model_index == i)
+      for (auto& f : exact_validate(model)) row_findings.push_back(label + ": " + f);
 
     const json& claims = b["claims"];
     if (!claims.is_array() || claims.empty())
@@ -151,11 +175,18 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
       starts.push_back(claim.contains("start") ? detail::string_value(claim["start"]).value_or("") : "");
     }
     const std::uint32_t hs[1] = {static_cast<std::uint32_t>(*horizon)};
-    ExactReachabilityResult exact;
-    try {
-      exact = exact_robust_reachability(model, read.file->goal, hs, *quantifier, states);
-    } catch (const std::invalid_argument& e) {
-      return malformed(&*parsed, where + "/quantifier", e.what());
+    // Exact values per (model, horizon, quantifier), shared by entries that reuse a model.
+    auto& known = exact_cache[std::make_tuple(model_index, hs[0], static_cast<int>(*quantifier))];
+    std::vector<ModelState> missing;
+    for (auto s : states)
+      if (!known.count(s.value())) missing.push_back(s);
+    if (!missing.empty()) {
+      try {
+        const auto exact = exact_robust_reachability(model, model_file.goal, hs, *quantifier, missing);
+        for (std::size_t k = 0; k < missing.size(); ++k) known.emplace(missing[k].value(), exact.values[0][k]);
+      } catch (const std::invalid_argument& e) {
+        return malformed(&*parsed, where + "/quantifier", e.what());
+      }
     }
     for (std::size_t c = 0; c < states.size(); ++c) {
       AuditedClaim a;
@@ -167,7 +198,7 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
       a.quantifier = std::string(to_string(*quantifier));
       a.horizon = hs[0];
       a.claimed = claimed[c];
-      a.exact = exact.values[0][c];
+      a.exact = known.at(states[c].value());
       a.holds = compare_exact(a.claimed, a.exact) <= 0;
       if (!a.holds)
         violations.push_back(label + ", initial '" + a.initial + "': claimed lower bound " +

@@ -14,7 +14,8 @@
 //                "claims": [{"initial": state, "start": cell, "lower_bound": "p/q",
 //                            "lower_bound_decimal": x}…],
 //                "model": {"model_type": …, "states": […], "goal": […], "transitions": […]}}…]}
-// The "model" object is in the `twtlkit verify` model format (without "initial").
+// The "model" object is in the `twtlkit verify` model format (without "initial"); an entry may
+// instead say "model_ref": k to reuse the model of the earlier entry k.
 //
 // audit_bound_certificate re-checks, for every claim, claimed ≤ the exact robust value, computed
 // by exact_robust_reachability (rational arithmetic, no floating point, none of the fast path's
@@ -22,6 +23,7 @@
 // Cost: that of the exact path on every model in the file.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +53,9 @@ struct BoundEntry {
   const IntervalModel* model = nullptr;
   const std::vector<bool>* goal = nullptr;
   std::vector<BoundClaim> claims;
+  /// When set: this entry's model is that of entry `*model_ref` (an earlier one), written as
+  /// "model_ref": k instead of a copy (robots with identical knowledge share one model).
+  std::optional<std::size_t> model_ref;
 };
 
 struct CertificateSource {
