@@ -184,6 +184,10 @@ class AllocationTnlp final : public Ipopt::TNLP {
 IpoptOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
                          const std::vector<double>* start, const std::vector<double>* lo,
                          const std::vector<double>* hi, int max_iterations, double time_limit) {
+  // The lock is taken BEFORE the application exists and released after it is destroyed: MUMPS is
+  // initialized when Ipopt sets up its linear solver and terminated in that object's destructor, and
+  // both must be serialized too (declaration order = reverse destruction order).
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
   IpoptOutcome out;
   Ipopt::SmartPtr<AllocationTnlp> tnlp = new AllocationTnlp(problem, rhs, start, lo, hi);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -200,7 +204,6 @@ IpoptOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<dou
     app->Options()->SetNumericValue("bound_frac", 1e-6);
     app->Options()->SetNumericValue("mu_init", 1e-4);
   }
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.status = "ipopt initialization failed";
     return out;

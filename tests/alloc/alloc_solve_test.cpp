@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <thread>
 
 #include "twtlkit/alloc/generate.hpp"
 #include "twtlkit/alloc/solve.hpp"
@@ -302,6 +303,25 @@ TEST(Global, Case2SmallIsSolvedToGap) {
   const auto d = solve_allocation(p, mode(Mode::Deterministic));
   if (d.status == SolveStatus::Optimal) {
     EXPECT_LE(d.objective, *g.upper_bound + 1e-7);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Stochastic, ConcurrentSolvesAreSerializedSafely) {
+  // MUMPS (Ipopt 3.11) is not thread-safe; the global Ipopt mutex must make this safe.
+  const auto p = twtlkit::alloc::case2_instance(1, 31);
+  std::vector<twtlkit::alloc::AllocationResult> results(4);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < results.size(); ++t)
+    threads.emplace_back([&, t] { results[t] = twtlkit::alloc::solve_allocation(p, twtlkit::alloc::SolveOptions{}); });
+  for (auto& th : threads) th.join();
+  for (const auto& r : results) {
+    EXPECT_EQ(r.status, twtlkit::alloc::SolveStatus::Feasible) << r.message;
+    EXPECT_TRUE(r.exactly_verified);
+    EXPECT_NEAR(r.objective, results[0].objective, 1e-9);
   }
 }
 
