@@ -10,11 +10,11 @@ twtlkit_module(alloc
     src/cbc.cpp
     src/global.cpp
     src/generate.cpp
-    # the bi-level loop (Alg. 2/3) and the case studies of §5
-    src/robot_agent.cpp src/coordinator.cpp src/simulation.cpp src/static_bounds.cpp src/case_study.cpp
     src/certificate.cpp
     src/audit.cpp
     src/replan.cpp
+    # the bi-level loop (Alg. 2/3) and the case studies of §5
+    src/robot_agent.cpp src/coordinator.cpp src/simulation.cpp src/static_bounds.cpp src/case_study.cpp
   DEPS twtlkit::verify
   PRIVATE_DEPS PkgConfig::IPOPT PkgConfig::CBC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
 )

@@ -2,9 +2,9 @@
 add_executable(twtlkit
   main.cpp
   io.cpp
-  dfa_command.cpp
   check_command.cpp
   monitor_command.cpp
+  dfa_command.cpp
   simulate_command.cpp demo_command.cpp plot_svg.cpp
   verify_command.cpp bound_command.cpp audit_command.cpp export_command.cpp
   allocate_command.cpp

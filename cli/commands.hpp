@@ -12,9 +12,9 @@ struct Context {
 };
 
 // One line per command, added as the commands land:
-void register_dfa(CLI::App& app, Context& context);      // dfa_command.cpp
 void register_check(CLI::App& app, Context& context);    // check_command.cpp
 void register_monitor(CLI::App& app, Context& context);  // monitor_command.cpp
+void register_dfa(CLI::App& app, Context& context);      // dfa_command.cpp
 void register_simulate(CLI::App& app, Context& context);  // simulate_command.cpp
 void register_demo(CLI::App& app, Context& context);      // demo_command.cpp
 void register_verify(CLI::App& app, Context& context);    // verify_command.cpp

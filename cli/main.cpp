@@ -12,9 +12,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "twtlkit 0.1.0");
 
   twtlkit::cli::Context context;
-  twtlkit::cli::register_dfa(app, context);
   twtlkit::cli::register_check(app, context);
   twtlkit::cli::register_monitor(app, context);
+  twtlkit::cli::register_dfa(app, context);
   twtlkit::cli::register_simulate(app, context);
   twtlkit::cli::register_demo(app, context);
   twtlkit::cli::register_verify(app, context);
