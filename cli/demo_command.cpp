@@ -3,6 +3,7 @@
 // is shortened to finish in about a minute on two cores; --full runs the paper's 2000 episodes × 20
 // iterations and Case 2 with 2000 episodes per point. Prints the summary table and where the CSV
 // files and SVG figures are.
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -20,13 +21,22 @@ void register_demo(CLI::App& app, Context& context) {
   auto req = std::make_shared<SimulateRequest>();
   req->out_dir = "twtlkit-demo";
   cmd->add_flag("--full", *full, "paper length: 2000 episodes x 20 iterations; Case 2 with 2000 episodes");
-  cmd->add_option("--out", req->out_dir, "directory for CSV, SVG figures and summary.txt")
-      ->capture_default_str();
+  auto* out_option =
+      cmd->add_option("--out", req->out_dir,
+                      "directory for CSV, SVG figures and summary.txt (default: twtlkit-demo, or "
+                      "twtlkit-demo-2, -3, ... when it exists)");
   cmd->add_option("--seed", req->seed, "random seed")->capture_default_str();
   cmd->add_option("--threads", req->threads, "worker threads")->check(CLI::Range(1u, 256u))
       ->capture_default_str();
   cmd->add_flag("--force", req->force, "replace existing output files");
-  cmd->callback([&context, full, req] {
+  cmd->callback([&context, full, req, out_option] {
+    // Without --out, a repeated demo writes next to the earlier results instead of refusing or
+    // replacing them: the first free twtlkit-demo[-N] directory.
+    if (out_option->count() == 0 && !req->force) {
+      std::error_code ec;
+      for (int n = 2; std::filesystem::exists(req->out_dir, ec) && n < 10000; ++n)
+        req->out_dir = "twtlkit-demo-" + std::to_string(n);
+    }
     req->scenario_text = std::string(kEmbeddedScenario);
     req->scenario_file = "<embedded specs/paper-case1.yaml>";
     req->bounds = "both";
