@@ -41,6 +41,7 @@ struct BoundArgs {
   std::vector<std::string> tasks;
   std::string from;
   std::string policy;
+  std::string pi_eps_on = "normal";  ///< the product π^ε is computed on: normal or relaxed DFA
   std::string cert;
   std::string format = "table";
   bool force = false;
@@ -80,6 +81,11 @@ int run_bound(const BoundArgs& a) {
     std::cerr << "twtlkit bound: --policy must be pi-eps or robust-optimal\n";
     return 2;
   }
+  if (a.pi_eps_on != "normal" && a.pi_eps_on != "relaxed") {
+    std::cerr << "twtlkit bound: --pi-eps-on must be normal or relaxed\n";
+    return 2;
+  }
+  const bool relaxed_pi = a.pi_eps_on == "relaxed";
   std::string error;
   const auto text = read_text(a.scenario, error);
   if (!text) {
@@ -127,10 +133,15 @@ int run_bound(const BoundArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
   std::map<std::size_t, std::unique_ptr<mdp::GridModel>> grids;  // per robot type
   std::map<std::size_t, std::unique_ptr<automata::Dfa>> dfas;     // per task
+  std::map<std::size_t, std::unique_ptr<automata::Dfa>> relaxed_dfas;  // per task, --pi-eps-on relaxed
   std::vector<Row> rows;
   try {
     for (std::size_t t : tasks)
       dfas[t] = std::make_unique<automata::Dfa>(automata::to_dfa(*sc.tasks[t].formula));
+    if (relaxed_pi)
+      for (std::size_t t : tasks)
+        relaxed_dfas[t] =
+            std::make_unique<automata::Dfa>(automata::to_relaxed_dfa(*sc.tasks[t].formula));
     for (std::size_t r : robots) {
       const std::size_t type = sc.robots[r].type;
       if (!grids.count(type)) grids[type] = std::make_unique<mdp::GridModel>(mdp::build_grid_model(sc, type));
@@ -182,8 +193,17 @@ int run_bound(const BoundArgs& a) {
         }
         mdp::ProductOptions po;
         po.initial_states = starts;
-        const mdp::ProductMdp product = mdp::build_product(grid.mdp, *dfas[t], po);
-        const mdp::Policy pi = mdp::pi_eps_policy(product);
+        // π^ε on the normal product, or on the small relaxed-DFA product and then run on
+        // M × A_normal × A_relaxed, so the bound is always that of the exact (normal) semantics.
+        const mdp::ProductMdp product =
+            relaxed_pi ? mdp::build_product(grid.mdp, *dfas[t], *relaxed_dfas[t], po)
+                       : mdp::build_product(grid.mdp, *dfas[t], po);
+        const mdp::Policy pi = [&] {
+          if (!relaxed_pi) return mdp::pi_eps_policy(product);
+          const mdp::ProductMdp relaxed_product = mdp::build_product(grid.mdp, *relaxed_dfas[t], po);
+          return mdp::policy_from_secondary(product, relaxed_product,
+                                            mdp::pi_eps_policy(relaxed_product));
+        }();
         verify::StaticBoundOptions so;
         so.pi_eps = want_pi;
         so.robust_optimal = want_ro;
@@ -329,6 +349,9 @@ void register_bound(CLI::App& app, Context& context) {
   cmd->add_option("--task", args->tasks, "task name(s) (default: all)");
   cmd->add_option("--from", args->from, "start cell 'row,col' or 'all' (default: each robot's start)");
   cmd->add_option("--policy", args->policy, "pi-eps or robust-optimal (default: both)");
+  cmd->add_option("--pi-eps-on", args->pi_eps_on,
+                  "compute pi-eps on the normal-DFA product (default) or on the relaxed-DFA product "
+                  "(smaller); the bound is always evaluated on the normal semantics");
   cmd->add_option("--cert", args->cert, "write a bound certificate");
   cmd->add_option("--format", args->format, "table (default) or json");
   cmd->add_flag("--force", args->force, "overwrite existing output files");
