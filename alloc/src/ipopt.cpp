@@ -179,35 +179,63 @@ class AllocationTnlp final : public Ipopt::TNLP {
   double scale_ = 1.0;
 };
 
+// One long-lived application per process. Creating an IpoptApplication registers all of Ipopt's
+// options (a few hundred strings) and Initialize() re-parses them; that dominated a 40-variable solve.
+// Each OptimizeTNLP still builds a fresh algorithm (and MUMPS instance) from the current options, so a
+// failed solve leaves nothing behind for the next one. Created on first use and used only under
+// ipopt_mutex(). Deliberately never destroyed: its destructor would run MUMPS' terminate during static
+// destruction, outside the lock and after other statics it may touch are gone. Between solves it still
+// holds the last TNLP (whose references are then stale); Ipopt never calls it again.
+Ipopt::IpoptApplication* shared_application() {
+  static Ipopt::SmartPtr<Ipopt::IpoptApplication>* const holder = [] {
+    auto* h = new Ipopt::SmartPtr<Ipopt::IpoptApplication>(IpoptApplicationFactory());
+    Ipopt::IpoptApplication& a = **h;
+    a.Options()->SetStringValue("sb", "yes");
+    a.Options()->SetIntegerValue("print_level", 0);
+    a.Options()->SetNumericValue("tol", 1e-9);
+    a.Options()->SetNumericValue("constr_viol_tol", 1e-10);
+    // Adaptive mu also for warm starts: "monotone" from mu_init 1e-4 was 2-3x faster per warm solve but
+    // changed the Case 1 simulation's allocations (reward per episode 447.6 -> 395.5), so it is not used.
+    a.Options()->SetStringValue("mu_strategy", "adaptive");
+    // MUMPS' default extra workspace (1000 % of its estimate) made each factorization grow and trim the
+    // heap by megabytes (page faults, brk); 50 % suffices here, and Ipopt doubles it and refactorizes
+    // if MUMPS ever reports too little (INFO(1) = -9). Measured: about −30 % CPU per solve.
+    a.Options()->SetIntegerValue("mumps_mem_percent", 50);
+    if (a.Initialize() != Ipopt::Solve_Succeeded) *h = nullptr;
+    return h;
+  }();
+  return Ipopt::IsValid(*holder) ? Ipopt::GetRawPtr(*holder) : nullptr;
+}
+
 }  // namespace
 
 IpoptOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
                          const std::vector<double>* start, const std::vector<double>* lo,
                          const std::vector<double>* hi, int max_iterations, double time_limit) {
-  // The lock is taken BEFORE the application exists and released after it is destroyed: MUMPS is
-  // initialized when Ipopt sets up its linear solver and terminated in that object's destructor, and
-  // both must be serialized too (declaration order = reverse destruction order).
+  // Every Ipopt call, including creating the shared application and the MUMPS init/terminate inside
+  // OptimizeTNLP (the previous solve's algorithm is released there), happens under this lock.
   std::lock_guard<std::mutex> lock(ipopt_mutex());
   IpoptOutcome out;
-  Ipopt::SmartPtr<AllocationTnlp> tnlp = new AllocationTnlp(problem, rhs, start, lo, hi);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetIntegerValue("print_level", 0);
+  Ipopt::IpoptApplication* app = shared_application();
+  if (app == nullptr) {
+    out.status = "ipopt initialization failed";
+    return out;
+  }
+  // Per-solve options: all of them are set on every call so nothing carries over from the last solve.
   app->Options()->SetIntegerValue("max_iter", max_iterations);
-  app->Options()->SetNumericValue("tol", 1e-9);
-  app->Options()->SetNumericValue("constr_viol_tol", 1e-10);
   app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, time_limit));
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (start != nullptr) {
     // Warm start: the previous point is close; push it only slightly into the interior.
     app->Options()->SetNumericValue("bound_push", 1e-6);
     app->Options()->SetNumericValue("bound_frac", 1e-6);
     app->Options()->SetNumericValue("mu_init", 1e-4);
+  } else {
+    // Ipopt's defaults.
+    app->Options()->SetNumericValue("bound_push", 1e-2);
+    app->Options()->SetNumericValue("bound_frac", 1e-2);
+    app->Options()->SetNumericValue("mu_init", 1e-1);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
-    out.status = "ipopt initialization failed";
-    return out;
-  }
+  Ipopt::SmartPtr<AllocationTnlp> tnlp = new AllocationTnlp(problem, rhs, start, lo, hi);
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
   out.converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   out.x = tnlp->x_;
