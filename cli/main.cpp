@@ -1,5 +1,8 @@
 // twtlkit: check TWTL specs, compute certified lower bounds, allocate and audit.
+#include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "commands.hpp"
 
@@ -34,6 +37,17 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     (void)app.exit(e);
     return 2;  // bad usage
+  } catch (const std::bad_alloc&) {
+    // A size limit that did not catch it: say so instead of aborting.
+    std::cerr << "twtlkit: out of memory (the input is too large for this machine)\n";
+    return 1;
+  } catch (const std::exception& e) {
+    // Commands report their own errors; anything escaping them is still an error of the input,
+    // never an abort.
+    std::string what = e.what();
+    if (what.size() > 300) what = what.substr(0, 150) + " … " + what.substr(what.size() - 100);
+    std::cerr << "twtlkit: error: " << what << "\n";
+    return 1;
   }
   return context.exit_code;
 }
