@@ -44,6 +44,18 @@ bool write_text(const std::string& path, const std::string& content, bool overwr
     error = path + ": exists; pass --force to replace it";
     return false;
   }
+  // A symlink, device or FIFO the user named (e.g. /dev/null) is written through, never replaced.
+  const auto status = std::filesystem::symlink_status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.flush();
+    if (!out) {
+      error = path + ": write error";
+      return false;
+    }
+    return true;
+  }
   // Write to a sibling temporary and rename, so a failed write never leaves half a file.
   const std::string temporary = path + ".tmp-twtlkit";
   {
