@@ -372,8 +372,12 @@ void register_simulate(CLI::App& app, Context& context) {
   auto scenario = std::make_shared<std::string>();
   auto certificates = std::make_shared<std::string>();
   cmd->add_option("SCENARIO", *scenario, "scenario YAML file ('-' = stdin)")->required();
-  cmd->add_option("--episodes", req->episodes, "episodes per iteration")->capture_default_str();
-  cmd->add_option("--iterations", req->iterations, "independent iterations (random streams)")
+  // Limits keep a typo (or a negative number, which wraps) from exhausting memory.
+  cmd->add_option("--episodes", req->episodes, "episodes per iteration (1 to 10^7)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
+      ->capture_default_str();
+  cmd->add_option("--iterations", req->iterations, "independent iterations (random streams, 1 to 10^4)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000}))
       ->capture_default_str();
   cmd->add_option("--bounds", req->bounds, "adaptive | static | both")
       ->check(CLI::IsMember({"adaptive", "static", "both"}))
@@ -392,7 +396,8 @@ void register_simulate(CLI::App& app, Context& context) {
   cmd->add_option("--certificates", *certificates,
                   "every=K: write the allocation of every K-th episode to OUT/certificates/");
   cmd->add_flag("--case2", req->case_two, "also run Case 2 (robots duplicated x1..x6)");
-  cmd->add_option("--case2-episodes", req->case_two_episodes, "episodes per Case 2 point")
+  cmd->add_option("--case2-episodes", req->case_two_episodes, "episodes per Case 2 point (1 to 10^6)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000}))
       ->capture_default_str();
   cmd->add_option("--format", req->format, "table | json")
       ->check(CLI::IsMember({"table", "json"}))

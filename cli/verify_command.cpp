@@ -194,7 +194,9 @@ void register_verify(CLI::App& app, Context& context) {
       "lower bound per horizon, optionally the exact rational value, a certificate and the\n"
       "optimal time-dependent policy.");
   cmd->add_option("model", args->model, "model file (JSON; '-' = stdin)")->required();
-  cmd->add_option("--horizon,-k", args->horizons, "step bound(s) K, comma-separated")
+  // Horizons above 10^6 would take hours and, with --policy-out, memory per step: refuse them.
+  cmd->add_option("--horizon,-k", args->horizons, "step bound(s) K, comma-separated (at most 1000000)")
+      ->check(CLI::Range(0u, 1'000'000u))
       ->required()
       ->delimiter(',');
   cmd->add_option("--quantifier,-q", args->quantifier,
