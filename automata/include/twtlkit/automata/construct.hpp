@@ -38,8 +38,9 @@ struct DfaOptions {
   /// Largest number of subformula monitor states (summed over all subformulas).
   std::size_t max_monitor_states = 20'000'000;
   /// Largest number of transition-table entries (DFA states × 2^|AP|, and likewise for the
-  /// memoised transitions of the subformulas): 4 bytes each, so the default bounds them to 1 GB.
-  std::size_t max_table_entries = 250'000'000;
+  /// memoised transitions of the subformulas): 4 bytes each, so the default bounds them to 256 MB
+  /// (a 2-core, 24 GB machine builds that in seconds; larger tables mean a formula to rewrite).
+  std::size_t max_table_entries = 64'000'000;
 };
 
 /// Thrown when a construction would exceed DfaOptions; `count()` is the size that was reached.
