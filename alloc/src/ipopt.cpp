@@ -7,6 +7,7 @@
 // with h = log(1 − x·L) (concave) continued by its tangent below 1 − xL = kLogFloor, so L = 1 stays
 // finite; h ≥ log(1 − xL) everywhere, hence every point feasible here is feasible for (4).
 // Objective: minimize −Σ V·x / scale (scale = max |V|, for conditioning).
+#include <sstream>
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -201,7 +202,10 @@ Ipopt::IpoptApplication* shared_application() {
     // heap by megabytes (page faults, brk); 50 % suffices here, and Ipopt doubles it and refactorizes
     // if MUMPS ever reports too little (INFO(1) = -9). Measured: about −30 % CPU per solve.
     a.Options()->SetIntegerValue("mumps_mem_percent", 50);
-    if (a.Initialize() != Ipopt::Solve_Succeeded) *h = nullptr;
+    // Initialize() without arguments would read ./ipopt.opt, so a stray file in the user's working
+    // directory could silently change the solver; read options from an empty stream instead.
+    std::istringstream no_options_file;
+    if (a.Initialize(no_options_file) != Ipopt::Solve_Succeeded) *h = nullptr;
     return h;
   }();
   return Ipopt::IsValid(*holder) ? Ipopt::GetRawPtr(*holder) : nullptr;
