@@ -3,7 +3,9 @@
 //   "bound-certificate"      → verify::audit_bound_certificate (exact rational re-computation)
 //   "allocation-certificate" → the alloc module's audit (see the marked place below)
 // Exit: 0 valid, 1 invalid (the first violated claim is named first), 2 malformed / unreadable.
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include "commands.hpp"
 #include "io.hpp"
 #include "twtlkit/verify/certificate.hpp"
+#include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::cli {
 
@@ -21,7 +24,43 @@ struct AuditArgs {
   std::string format = "table";
 };
 
-int report_bound_audit(const verify::AuditReport& r, const std::string& format) {
+// The source named by a bound certificate, looked up as written and then beside the certificate.
+// nullopt: not found (its hash is then not checked).
+std::optional<std::string> source_sha256(const std::string& source_file, const std::string& cert_file) {
+  if (source_file.empty() || source_file == "-") return std::nullopt;
+  std::vector<std::filesystem::path> candidates{source_file};
+  if (cert_file != "-")
+    candidates.push_back(std::filesystem::path(cert_file).parent_path() /
+                         std::filesystem::path(source_file).filename());
+  for (const auto& path : candidates) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) continue;
+    std::string error;
+    if (const auto text = read_text(path.string(), error)) return verify::sha256_hex(*text);
+  }
+  return std::nullopt;
+}
+
+int report_bound_audit(verify::AuditReport r, const std::string& format, const std::string& cert_file) {
+  // Provenance: the claims are checked against the interval model written in the certificate; the
+  // source's hash ties that model to a file. A source that is present but differs is a violation.
+  std::string provenance;
+  if (const auto hash = source_sha256(r.source.file, cert_file)) {
+    if (*hash == r.source.sha256) {
+      provenance = "source file " + r.source.file + " found, SHA-256 matches";
+    } else {
+      provenance = "source file " + r.source.file + " found, SHA-256 differs";
+      r.findings.insert(r.findings.begin(), "the source file " + r.source.file +
+                                                " has SHA-256 " + *hash + ", the certificate states " +
+                                                r.source.sha256);
+      r.valid = false;
+    }
+  } else {
+    provenance = "source file " + r.source.file + " not found: its SHA-256 was not checked";
+  }
+  const std::string trusted =
+      "the claims are checked exactly against the interval model written in the certificate; that "
+      "this model is the Assumption-1 model of the source is not re-derived";
   if (r.malformed) {
     if (!r.diagnostics.empty()) std::cerr << logic::render(r.diagnostics);
     else for (const auto& f : r.findings) std::cerr << "error: " << f << "\n";
@@ -33,6 +72,8 @@ int report_bound_audit(const verify::AuditReport& r, const std::string& format) 
     j["valid"] = r.valid;
     j["source"] = {{"kind", r.source.kind}, {"file", r.source.file}, {"sha256", r.source.sha256}};
     j["findings"] = r.findings;
+    j["provenance"] = provenance;
+    j["trusted"] = trusted;
     auto& claims = j["claims"] = nlohmann::ordered_json::array();
     for (const auto& c : r.claims)
       claims.push_back({{"bound", c.bound}, {"robot", c.robot}, {"task", c.task},
@@ -50,6 +91,8 @@ int report_bound_audit(const verify::AuditReport& r, const std::string& format) 
                 << " <= exact " << c.quantifier << " " << verify::exact_to_decimal(c.exact, 9) << "\n";
     }
     for (const auto& f : r.findings) std::cout << "violation: " << f << "\n";
+    std::cout << "note: " << provenance << "\n";
+    std::cout << "note: " << trusted << "\n";
     std::cout << (r.valid ? "VALID" : "INVALID") << "\n";
   }
   return r.valid ? 0 : 1;
@@ -68,12 +111,12 @@ int run_audit(const AuditArgs& a) {
   }
   const std::string kind = verify::certificate_kind(*text);
   if (kind == verify::kBoundCertificateKind)
-    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format);
+    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format, a.file);
   // ---- allocation certificates (alloc::audit_allocation_certificate; see allocate_command.cpp)
   if (kind == "allocation-certificate") return report_allocation_audit(*text, a.file, a.format);
   if (kind.empty()) {
     // Let the bound audit produce the located diagnostic (malformed JSON, missing "kind").
-    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format);
+    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format, a.file);
   }
   std::cerr << a.file << ": error: unknown certificate kind '" << kind
             << "' (expected \"bound-certificate\" or \"allocation-certificate\")\n";
