@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "coin_rows.hpp"
 #include "solvers.hpp"
 
 namespace twtlkit::alloc::detail {
@@ -20,14 +21,7 @@ MilpOutcome cbc_solve(const AllocationProblem& problem, const std::vector<double
   CoinPackedMatrix matrix(false, 0, 0);  // row-ordered
   matrix.setDimensions(0, num_cols);
   std::vector<double> row_lo, row_hi;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<int> idx(cols);
-    std::vector<double> val(cols, 1.0);
-    for (std::size_t k = 0; k < cols; ++k) idx[k] = static_cast<int>(i * cols + k);
-    matrix.appendRow(static_cast<int>(cols), idx.data(), val.data());
-    row_lo.push_back(1.0);
-    row_hi.push_back(1.0);
-  }
+  append_simplex_rows(matrix, row_lo, row_hi, n, cols);  // (3c)
   for (std::size_t k = 0; k < k_count; ++k) {
     if (!(b[k] > 0)) continue;  // vacuous task
     std::vector<int> idx;

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <queue>
 
+#include "coin_rows.hpp"
 #include "solvers.hpp"
 #include "twtlkit/alloc/solve.hpp"
 
@@ -84,14 +85,7 @@ GlobalOutcome global_solve(const AllocationProblem& problem, const Allocation* s
   CoinPackedMatrix matrix(false, 0, 0);
   matrix.setDimensions(0, static_cast<int>(num_vars));
   std::vector<double> row_lo, row_hi;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<int> idx(cols);
-    std::vector<double> val(cols, 1.0);
-    for (std::size_t k = 0; k < cols; ++k) idx[k] = static_cast<int>(i * cols + k);
-    matrix.appendRow(static_cast<int>(cols), idx.data(), val.data());
-    row_lo.push_back(1.0);
-    row_hi.push_back(1.0);
-  }
+  append_simplex_rows(matrix, row_lo, row_hi, n, cols);  // (3c)
   std::vector<double> intercept(num_vars, 0.0), slope(num_vars, 0.0);
   for (std::size_t k = 0; k < k_count; ++k) {
     if (task_row[k] < 0) continue;
