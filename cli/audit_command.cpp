@@ -24,9 +24,13 @@ struct AuditArgs {
   std::string format = "table";
 };
 
-// The source named by a bound certificate, looked up as written and then beside the certificate.
-// nullopt: not found (its hash is then not checked).
-std::optional<std::string> source_sha256(const std::string& source_file, const std::string& cert_file) {
+// The source named by a bound certificate, looked up as written and then beside the certificate:
+// its path and bytes. nullopt: not found (its hash is then not checked, its models not re-derived).
+struct SourceFile {
+  std::string path;
+  std::string text;
+};
+std::optional<SourceFile> find_source(const std::string& source_file, const std::string& cert_file) {
   if (source_file.empty() || source_file == "-") return std::nullopt;
   std::vector<std::filesystem::path> candidates{source_file};
   if (cert_file != "-")
@@ -36,31 +40,43 @@ std::optional<std::string> source_sha256(const std::string& source_file, const s
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) continue;
     std::string error;
-    if (const auto text = read_text(path.string(), error)) return verify::sha256_hex(*text);
+    if (auto text = read_text(path.string(), error)) return SourceFile{path.string(), std::move(*text)};
   }
   return std::nullopt;
 }
 
-int report_bound_audit(verify::AuditReport r, const std::string& format, const std::string& cert_file) {
+int audit_bound(const std::string& text, const std::string& format, const std::string& cert_file) {
   // Provenance: the claims are checked against the interval model written in the certificate; the
-  // source's hash ties that model to a file. A source that is present but differs is a violation.
+  // source's hash ties that model to a file, and a scenario source lets the audit rebuild the model
+  // (verify::rederive_bound_models). A source that is present but differs is a violation.
+  std::optional<SourceFile> source;
+  verify::AuditOptions options;
+  options.read_source = [&](const verify::CertificateSource& s) -> std::optional<std::string> {
+    source = find_source(s.file, cert_file);
+    if (!source) return std::nullopt;
+    return source->text;
+  };
+  verify::AuditReport r = verify::audit_bound_certificate(text, cert_file, options);
   std::string provenance;
-  if (const auto hash = source_sha256(r.source.file, cert_file)) {
-    if (*hash == r.source.sha256) {
+  if (source) {
+    const std::string hash = verify::sha256_hex(source->text);
+    if (hash == r.source.sha256) {
       provenance = "source file " + r.source.file + " found, SHA-256 matches";
     } else {
       provenance = "source file " + r.source.file + " found, SHA-256 differs";
-      r.findings.insert(r.findings.begin(), "the source file " + r.source.file +
-                                                " has SHA-256 " + *hash + ", the certificate states " +
-                                                r.source.sha256);
+      r.findings.insert(r.findings.begin(), "the source file " + r.source.file + " has SHA-256 " + hash +
+                                                ", the certificate states " + r.source.sha256);
       r.valid = false;
     }
   } else {
     provenance = "source file " + r.source.file + " not found: its SHA-256 was not checked";
   }
   const std::string trusted =
-      "the claims are checked exactly against the interval model written in the certificate; that "
-      "this model is the Assumption-1 model of the source is not re-derived";
+      r.model_rederived
+          ? "the claims are checked exactly against the interval models written in the certificate, "
+            "and each of these was re-derived from the source scenario and compared exactly"
+          : "the claims are checked exactly against the interval model written in the certificate; that "
+            "this model is the Assumption-1 model of the source is not re-derived (" + r.model_note + ")";
   if (r.malformed) {
     if (!r.diagnostics.empty()) std::cerr << logic::render(r.diagnostics);
     else for (const auto& f : r.findings) std::cerr << "error: " << f << "\n";
@@ -73,6 +89,8 @@ int report_bound_audit(verify::AuditReport r, const std::string& format, const s
     j["source"] = {{"kind", r.source.kind}, {"file", r.source.file}, {"sha256", r.source.sha256}};
     j["findings"] = r.findings;
     j["provenance"] = provenance;
+    j["model_rederived"] = r.model_rederived;
+    j["model_note"] = r.model_note;
     j["trusted"] = trusted;
     auto& claims = j["claims"] = nlohmann::ordered_json::array();
     for (const auto& c : r.claims)
@@ -92,6 +110,8 @@ int report_bound_audit(verify::AuditReport r, const std::string& format, const s
     }
     for (const auto& f : r.findings) std::cout << "violation: " << f << "\n";
     std::cout << "note: " << provenance << "\n";
+    std::cout << "model re-derived from the source: " << (r.model_rederived ? "yes" : "no") << " ("
+              << r.model_note << ")\n";
     std::cout << "note: " << trusted << "\n";
     std::cout << (r.valid ? "VALID" : "INVALID") << "\n";
   }
@@ -111,12 +131,12 @@ int run_audit(const AuditArgs& a) {
   }
   const std::string kind = verify::certificate_kind(*text);
   if (kind == verify::kBoundCertificateKind)
-    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format, a.file);
+    return audit_bound(*text, a.format, a.file);
   // ---- allocation certificates (alloc::audit_allocation_certificate; see allocate_command.cpp)
   if (kind == "allocation-certificate") return report_allocation_audit(*text, a.file, a.format);
   if (kind.empty()) {
     // Let the bound audit produce the located diagnostic (malformed JSON, missing "kind").
-    return report_bound_audit(verify::audit_bound_certificate(*text, a.file), a.format, a.file);
+    return audit_bound(*text, a.format, a.file);
   }
   std::cerr << a.file << ": error: unknown certificate kind '" << kind
             << "' (expected \"bound-certificate\" or \"allocation-certificate\")\n";

@@ -28,6 +28,7 @@
 #include "twtlkit/mdp/product.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
 #include "twtlkit/verify/certificate.hpp"
+#include "twtlkit/verify/rederive.hpp"
 #include "twtlkit/verify/sha256.hpp"
 #include "twtlkit/verify/static_bound.hpp"
 
@@ -191,19 +192,13 @@ int run_bound(const BoundArgs& a) {
           starts.push_back(s);
           row.cells.push_back(c);
         }
-        mdp::ProductOptions po;
-        po.initial_states = starts;
         // π^ε on the normal product, or on the small relaxed-DFA product and then run on
         // M × A_normal × A_relaxed, so the bound is always that of the exact (normal) semantics.
-        const mdp::ProductMdp product =
-            relaxed_pi ? mdp::build_product(grid.mdp, *dfas[t], *relaxed_dfas[t], po)
-                       : mdp::build_product(grid.mdp, *dfas[t], po);
-        const mdp::Policy pi = [&] {
-          if (!relaxed_pi) return mdp::pi_eps_policy(product);
-          const mdp::ProductMdp relaxed_product = mdp::build_product(grid.mdp, *relaxed_dfas[t], po);
-          return mdp::policy_from_secondary(product, relaxed_product,
-                                            mdp::pi_eps_policy(relaxed_product));
-        }();
+        // The same function rebuilds the product when a certificate is audited.
+        const verify::BoundProduct bp =
+            verify::bound_product(grid.mdp, *dfas[t], relaxed_pi ? relaxed_dfas[t].get() : nullptr, starts);
+        const mdp::ProductMdp& product = bp.product;
+        const mdp::Policy& pi = bp.pi_eps;
         verify::StaticBoundOptions so;
         so.pi_eps = want_pi;
         so.robust_optimal = want_ro;
@@ -318,6 +313,9 @@ int run_bound(const BoundArgs& a) {
         e.quantifier = which == 0 ? verify::Quantifier::Min : verify::Quantifier::MaxMin;
         e.model = &m->model;
         e.goal = &m->goal;
+        // What the audit needs to rebuild the model from the scenario (rederive.hpp).
+        e.derivation = verify::BoundDerivation{relaxed_pi ? verify::PiEpsOn::Relaxed : verify::PiEpsOn::Normal,
+                                               row.cells};
         if (row.origin != SIZE_MAX) e.model_ref = entry_of.at({row.origin, which});
         else entry_of[{ri, which}] = entries.size();
         for (std::size_t c = 0; c < row.cells.size(); ++c) {

@@ -10,6 +10,8 @@
 #include "model_json_internal.hpp"
 #include "twtlkit/verify/exact_reachability.hpp"
 #include "twtlkit/verify/model_json.hpp"
+#include "twtlkit/verify/rederive.hpp"
+#include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::verify {
 
@@ -28,6 +30,14 @@ constexpr const char* kMeaning =
 std::string quoted(const std::string& s) { return json(s).dump(); }
 
 }  // namespace
+
+std::string_view to_string(PiEpsOn on) { return on == PiEpsOn::Relaxed ? "relaxed" : "normal"; }
+
+std::optional<PiEpsOn> parse_pi_eps_on(std::string_view text) {
+  if (text == "normal") return PiEpsOn::Normal;
+  if (text == "relaxed") return PiEpsOn::Relaxed;
+  return std::nullopt;
+}
 
 std::string write_bound_certificate(const CertificateSource& source,
                                     const std::vector<BoundEntry>& bounds) {
@@ -49,11 +59,20 @@ std::string write_bound_certificate(const CertificateSource& source,
           << ", \"start\": " << quoted(claim.start) << ", \"lower_bound\": " << quoted(claim.lower_bound.text)
           << ", \"lower_bound_decimal\": " << exact_to_decimal(claim.lower_bound, 12) << "}";
     }
+    if (b.derivation) {
+      out << "\n     ],\n     \"derivation\": {\"pi_eps_on\": " << quoted(std::string(to_string(b.derivation->pi_eps_on)))
+          << ", \"start_cells\": [";
+      for (std::size_t c = 0; c < b.derivation->start_cells.size(); ++c)
+        out << (c ? ", " : "") << "[" << b.derivation->start_cells[c].row << ", " << b.derivation->start_cells[c].col << "]";
+      out << "]}";
+    }
+    // The claims' array is closed before "derivation" when there is one.
+    const char* after_claims = b.derivation ? ",\n     " : "\n     ],\n     ";
     if (b.model_ref) {
       if (*b.model_ref >= i) throw std::invalid_argument("write_bound_certificate: model_ref must name an earlier entry");
-      out << "\n     ],\n     \"model_ref\": " << *b.model_ref << "}";
+      out << after_claims << "\"model_ref\": " << *b.model_ref << "}";
     } else {
-      out << "\n     ],\n     \"model\": " << write_model_json(*b.model, ModelState::invalid(), *b.goal, 5)
+      out << after_claims << "\"model\": " << write_model_json(*b.model, ModelState::invalid(), *b.goal, 5)
           << "}";
     }
   }
@@ -68,7 +87,8 @@ std::string certificate_kind(std::string_view json_text) {
   return detail::string_value(parsed->doc["kind"]).value_or("");
 }
 
-AuditReport audit_bound_certificate(std::string_view text, const std::string& file) {
+AuditReport audit_bound_certificate(std::string_view text, const std::string& file,
+                                    const AuditOptions& options) {
   AuditReport report;
   auto malformed = [&](const detail::ParsedJson* parsed, const std::string& pointer, std::string message) {
     report.malformed = true;
@@ -110,6 +130,7 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
   const json& bounds = doc["bounds"];
   std::vector<std::unique_ptr<ModelFile>> models(bounds.size());
   std::map<std::tuple<std::size_t, std::uint32_t, int>, std::map<std::uint32_t, ExactNumber>> exact_cache;
+  std::vector<BoundEntry> read_entries;  // what each entry states, for the re-derivation
   for (std::size_t i = 0; i < bounds.size(); ++i) {
     const std::string where = "/bounds/" + std::to_string(i);
     const json& b = bounds[i];
@@ -174,6 +195,46 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
       claimed.push_back(*value);
       starts.push_back(claim.contains("start") ? detail::string_value(claim["start"]).value_or("") : "");
     }
+    BoundEntry entry;
+    entry.robot = robot;
+    entry.task = task;
+    entry.formula = b.contains("formula") ? detail::string_value(b["formula"]).value_or("") : "";
+    entry.policy = b.contains("policy") ? detail::string_value(b["policy"]).value_or("") : "";
+    entry.epsilon = b.contains("epsilon_i") ? detail::string_value(b["epsilon_i"]).value_or("") : "";
+    entry.horizon = static_cast<std::uint32_t>(*horizon);
+    entry.quantifier = *quantifier;
+    entry.model = &model;
+    entry.goal = &model_file.goal;
+    for (std::size_t c = 0; c < states.size(); ++c) entry.claims.push_back({states[c], starts[c], claimed[c]});
+    if (b.contains("derivation")) {
+      const json& d = b["derivation"];
+      const std::string dw = where + "/derivation";
+      if (!d.is_object() || !d.contains("pi_eps_on") || !d.contains("start_cells"))
+        return malformed(&*parsed, dw, "'derivation' must be an object with 'pi_eps_on' and 'start_cells'");
+      const auto on = parse_pi_eps_on(detail::string_value(d["pi_eps_on"]).value_or(""));
+      if (!on) return malformed(&*parsed, dw + "/pi_eps_on", "'pi_eps_on' must be \"normal\" or \"relaxed\"");
+      const json& cells = d["start_cells"];
+      if (!cells.is_array() || cells.empty())
+        return malformed(&*parsed, dw + "/start_cells", "'start_cells' must be a non-empty array of [row, col]");
+      BoundDerivation derivation;
+      derivation.pi_eps_on = *on;
+      for (std::size_t c = 0; c < cells.size(); ++c) {
+        const json& cell = cells[c];
+        std::uint64_t rc[2] = {0, 0};
+        bool ok = cell.is_array() && cell.size() == 2;
+        for (std::size_t k = 0; ok && k < 2; ++k) {
+          const auto v = detail::unsigned_value(cell[k]);
+          ok = v.has_value() && *v <= 1'000'000'000u;
+          if (ok) rc[k] = *v;
+        }
+        if (!ok)
+          return malformed(&*parsed, dw + "/start_cells/" + std::to_string(c),
+                           "a start cell must be [row, col] (non-negative integers)");
+        derivation.start_cells.push_back(mdp::Cell{static_cast<std::int32_t>(rc[0]), static_cast<std::int32_t>(rc[1])});
+      }
+      entry.derivation = std::move(derivation);
+    }
+    read_entries.push_back(std::move(entry));
     const std::uint32_t hs[1] = {static_cast<std::uint32_t>(*horizon)};
     // Exact values per (model, horizon, quantifier), shared by entries that reuse a model.
     auto& known = exact_cache[std::make_tuple(model_index, hs[0], static_cast<int>(*quantifier))];
@@ -207,7 +268,24 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
       report.claims.push_back(std::move(a));
     }
   }
-  report.findings = violations;
+  report.findings.clear();
+  const std::optional<std::string> source_text =
+      options.read_source && !report.source.file.empty() ? options.read_source(report.source) : std::nullopt;
+  if (!source_text) {
+    report.model_note = "the source file is not at hand: the embedded models are trusted as written";
+  } else if (sha256_hex(*source_text) != report.source.sha256) {
+    report.model_note = "the source file's SHA-256 differs from the recorded one: the models were not re-derived";
+  } else if (report.source.kind != "scenario") {
+    report.model_note = "the source is not a scenario (kind '" + report.source.kind +
+                        "'): the embedded models are trusted as written";
+  } else {
+    auto r = rederive_bound_models(*source_text, report.source.file, read_entries);
+    report.model_rederived = r.rederived;
+    report.model_note = std::move(r.note);
+    // A model that is not the scenario's makes its claims meaningless: these come first.
+    report.findings = std::move(r.violations);
+  }
+  report.findings.insert(report.findings.end(), violations.begin(), violations.end());
   report.findings.insert(report.findings.end(), row_findings.begin(), row_findings.end());
   report.valid = report.findings.empty();
   return report;

@@ -13,22 +13,31 @@
 //                "horizon": T, "quantifier": "min"|"maxmin"|…,
 //                "claims": [{"initial": state, "start": cell, "lower_bound": "p/q",
 //                            "lower_bound_decimal": x}…],
+//                "derivation": {"pi_eps_on": "normal"|"relaxed", "start_cells": [[row, col]…]},
 //                "model": {"model_type": …, "states": […], "goal": […], "transitions": […]}}…]}
 // The "model" object is in the `twtlkit verify` model format (without "initial"); an entry may
-// instead say "model_ref": k to reuse the model of the earlier entry k.
+// instead say "model_ref": k to reuse the model of the earlier entry k. "derivation" (optional;
+// written by `twtlkit bound` since the audit re-derives models) says how the model was built
+// from the scenario, so that the audit can rebuild it (see rederive.hpp); certificates without
+// it stay readable, their models are then trusted as written.
 //
 // audit_bound_certificate re-checks, for every claim, claimed ≤ the exact robust value, computed
 // by exact_robust_reachability (rational arithmetic, no floating point, none of the fast path's
 // code), after re-validating every interval row exactly (exact_validate).
-// Cost: that of the exact path on every model in the file.
+// With AuditOptions::read_source finding the certificate's source file, whose SHA-256 matches
+// the recorded one, the audit also re-derives every embedded model from the scenario and compares
+// it exactly (rederive_bound_models); otherwise the embedded models are trusted as written.
+// Cost: that of the exact path on every model in the file (the re-derivation is far cheaper).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "twtlkit/logic/diagnostic.hpp"
+#include "twtlkit/mdp/scenario.hpp"
 #include "twtlkit/verify/exact_number.hpp"
 #include "twtlkit/verify/interval_model.hpp"
 #include "twtlkit/verify/robust_reachability.hpp"
@@ -44,6 +53,21 @@ struct BoundClaim {
   ExactNumber lower_bound;   ///< the claim: V_horizon(initial) ≥ lower_bound
 };
 
+/// The DFA π^ε is computed on (`twtlkit bound --pi-eps-on`). Relaxed: π^ε comes from M × A_relaxed
+/// and the entry's product, for both policies, is the pair product M × A_normal × A_relaxed.
+enum class PiEpsOn { Normal, Relaxed };
+
+/// "normal" / "relaxed".
+[[nodiscard]] std::string_view to_string(PiEpsOn on);
+[[nodiscard]] std::optional<PiEpsOn> parse_pi_eps_on(std::string_view text);
+
+/// How an entry's interval model was derived from its scenario: together with the entry's robot,
+/// task, policy and horizon, everything needed to rebuild it.
+struct BoundDerivation {
+  PiEpsOn pi_eps_on = PiEpsOn::Normal;
+  std::vector<mdp::Cell> start_cells;  ///< the product's initial states, in the order used
+};
+
 struct BoundEntry {
   std::string robot, task, formula;   ///< may be empty (standalone models)
   std::string policy;                 ///< "pi-eps", "robust-optimal" or "model"
@@ -56,6 +80,9 @@ struct BoundEntry {
   /// When set: this entry's model is that of entry `*model_ref` (an earlier one), written as
   /// "model_ref": k instead of a copy (robots with identical knowledge share one model).
   std::optional<std::size_t> model_ref;
+  /// How the model was derived from the source scenario (written as "derivation"; nullopt: not
+  /// recorded, e.g. a model-file source or an old certificate).
+  std::optional<BoundDerivation> derivation;
 };
 
 struct CertificateSource {
@@ -78,18 +105,30 @@ struct AuditedClaim {
 };
 
 struct AuditReport {
-  bool valid = false;      ///< every claim holds and every row is valid
+  bool valid = false;      ///< every claim holds and every row is valid (and, when re-derived, every model matches)
   bool malformed = false;  ///< the file could not be read as a bound certificate
+  /// Every embedded model was rebuilt from the source scenario and compared exactly (differences
+  /// are findings). False: the embedded models are trusted as written; model_note says why.
+  bool model_rederived = false;
+  std::string model_note;  ///< what was (or why nothing was) re-derived, for the reader
   std::vector<std::string> findings;     ///< violations first (the first violated claim first)
   logic::Diagnostics diagnostics;        ///< for malformed files: located messages
   std::vector<AuditedClaim> claims;
   CertificateSource source;
 };
 
+struct AuditOptions {
+  /// Called once with the recorded source to fetch its bytes (nullopt: not found). When it is
+  /// found, its SHA-256 is the recorded one and it is a scenario, every embedded model is
+  /// re-derived from it; otherwise the embedded models are trusted as written.
+  std::function<std::optional<std::string>(const CertificateSource& source)> read_source;
+};
+
 /// Re-verifies every claim of a bound certificate exactly (see above). Never throws on bad input;
 /// a file that is not a well-formed bound certificate gives malformed = true with diagnostics.
 [[nodiscard]] AuditReport audit_bound_certificate(std::string_view json_text,
-                                                  const std::string& file_name = "<certificate>");
+                                                  const std::string& file_name = "<certificate>",
+                                                  const AuditOptions& options = {});
 
 /// The value of the top-level "kind" field of a JSON certificate, "" if absent or unreadable.
 [[nodiscard]] std::string certificate_kind(std::string_view json_text);
