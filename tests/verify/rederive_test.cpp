@@ -15,6 +15,7 @@
 #include "twtlkit/mdp/grid_model.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
 #include "twtlkit/verify/certificate.hpp"
+#include "twtlkit/verify/model_json.hpp"
 #include "twtlkit/verify/rederive.hpp"
 #include "twtlkit/verify/sha256.hpp"
 #include "twtlkit/verify/static_bound.hpp"
@@ -260,6 +261,44 @@ TEST(Rederive, OldCertificateAndOtherSourcesAreTrusted) {
   const auto w = audit(wall, yaml);
   EXPECT_FALSE(w.valid);
   EXPECT_NE(first(w).find("start cell (1,1) is not a cell robot 'r1' may occupy"), std::string::npos) << first(w);
+}
+
+// A certificate of a model file (`twtlkit verify --cert`): compared with the file itself.
+TEST(Rederive, ModelFileSourceIsComparedWithTheFile) {
+  const std::string model_text = R"({"model_type": "idtmc", "states": ["s0", "s1", "goal"], "initial": "s0",
+    "goal": ["goal"], "transitions": [
+    {"from": "s0", "to": "goal", "lower": "1/2", "upper": "0.7"}, {"from": "s0", "to": "s1", "lower": 0.3, "upper": "1/2"},
+    {"from": "s1", "to": "goal", "lower": "0.2", "upper": "0.4"}, {"from": "s1", "to": "s1", "lower": "0.6", "upper": "0.8"},
+    {"from": "goal", "to": "goal", "lower": 1, "upper": 1}]})";
+  const auto read = verify::read_model_json(model_text, "m.json");
+  ASSERT_TRUE(read.file);
+  verify::BoundEntry e;
+  e.policy = "model";
+  e.horizon = 2;
+  e.quantifier = verify::Quantifier::Min;
+  e.model = &read.file->model;
+  e.goal = &read.file->goal;
+  // Hand-checked: min over two steps from s0 = 1/2 + 1/2 · 1/5 = 3/5 (nature sends as little as
+  // possible to goal: 1/2 at once, then 1/2 · 0.2 from s1).
+  e.claims.push_back({read.file->initial, "", *verify::parse_exact("3/5")});
+  const std::string cert =
+      verify::write_bound_certificate({"model", "m.json", verify::sha256_hex(model_text)}, {e});
+  const auto ok = audit(cert, model_text);
+  EXPECT_TRUE(ok.valid) << first(ok);
+  EXPECT_TRUE(ok.model_rederived) << ok.model_note;
+  ASSERT_EQ(ok.claims.size(), 1u);
+  EXPECT_EQ(ok.claims[0].exact.text, "3/5");
+  // s1 → goal lower 1/5 → 3/10 and the claim to the new exact value 1/2 + 1/2 · 3/10 = 13/20.
+  std::string tampered = replace_after(cert, "\"from\": \"s1\", \"to\": \"goal\"", "\"lower\": \"1/5\"", "\"lower\": \"3/10\"");
+  tampered = replace_after(tampered, "\"claims\"", "\"lower_bound\": \"3/5\"", "\"lower_bound\": \"13/20\"");
+  const auto absent = audit(tampered, std::nullopt);
+  EXPECT_TRUE(absent.valid) << first(absent);
+  EXPECT_FALSE(absent.model_rederived);
+  const auto present = audit(tampered, model_text);
+  EXPECT_FALSE(present.valid);
+  EXPECT_TRUE(present.model_rederived);
+  EXPECT_EQ(first(present), "bound 0: the embedded model is not that of m.json: state 's1', successor 'goal': "
+                            "lower endpoint 3/10 in the certificate, 1/5 re-derived");
 }
 
 // ---- first_model_difference on hand-built models

@@ -275,8 +275,13 @@ AuditReport audit_bound_certificate(std::string_view text, const std::string& fi
     report.model_note = "the source file is not at hand: the embedded models are trusted as written";
   } else if (sha256_hex(*source_text) != report.source.sha256) {
     report.model_note = "the source file's SHA-256 differs from the recorded one: the models were not re-derived";
+  } else if (report.source.kind == "model") {
+    auto r = recheck_model_source(*source_text, report.source.file, read_entries);
+    report.model_rederived = r.rederived;
+    report.model_note = std::move(r.note);
+    report.findings = std::move(r.violations);
   } else if (report.source.kind != "scenario") {
-    report.model_note = "the source is not a scenario (kind '" + report.source.kind +
+    report.model_note = "the source is neither a scenario nor a model file (kind '" + report.source.kind +
                         "'): the embedded models are trusted as written";
   } else {
     auto r = rederive_bound_models(*source_text, report.source.file, read_entries);

@@ -13,6 +13,7 @@
 #include "twtlkit/logic/print.hpp"
 #include "twtlkit/mdp/grid_model.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
+#include "twtlkit/verify/model_json.hpp"
 #include "twtlkit/verify/product_interval.hpp"
 
 namespace twtlkit::verify {
@@ -261,6 +262,40 @@ ModelRederivation rederive_bound_models(std::string_view scenario_text, const st
   if (!out.violations.empty())
     out.note = std::to_string(out.violations.size()) + " of " + std::to_string(entries.size()) +
                " embedded models differ from those re-derived from " + scenario_file;
+  return out;
+}
+
+ModelRederivation recheck_model_source(std::string_view model_text, const std::string& model_file,
+                                       std::span<const BoundEntry> entries) {
+  ModelRederivation out;
+  const auto read = read_model_json(model_text, model_file);
+  if (!read.file) {
+    out.note = "the model file " + model_file + " does not read as a model (" +
+               (read.diagnostics.empty() ? std::string("no message") : read.diagnostics[0].message) +
+               "): the models could not be compared with it";
+    return out;
+  }
+  const ModelFile& source = *read.file;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const BoundEntry& e = entries[i];
+    const std::string label = "bound " + std::to_string(i) + ": the embedded model is not that of " + model_file + ": ";
+    if (auto diff = first_model_difference(*e.model, *e.goal, source.model, source.goal)) {
+      out.violations.push_back(label + *diff);
+      continue;
+    }
+    const std::string expected = source.initial.valid() ? source.model.state_name(source.initial) : "";
+    for (const auto& claim : e.claims)
+      if (e.model->state_name(claim.initial) != expected) {
+        out.violations.push_back(label + "a claim is about state " + quote(e.model->state_name(claim.initial)) +
+                                 ", the file's initial state is " + quote(expected));
+        break;
+      }
+  }
+  out.rederived = true;
+  out.note = out.violations.empty()
+                 ? "every embedded model (" + std::to_string(entries.size()) + " entries) is identical to " + model_file
+                 : std::to_string(out.violations.size()) + " of " + std::to_string(entries.size()) +
+                       " embedded models differ from " + model_file;
   return out;
 }
 

@@ -13,6 +13,7 @@
 // robot, task, formula, ε_i, horizon and quantifier agree with the scenario and the policy, and
 // every claim's initial state is the initial product state of its start cell.
 // The comparison is by state name, so it does not depend on the order the states were written in.
+// Certificates of a model file (`twtlkit verify --cert`) are compared with that file instead.
 //
 // Cost: building each distinct (robot type, task, policy, DFA variant, start cells) model once —
 // O(product states + transitions) plus the DFA construction — and O(transitions · log d) to
@@ -74,5 +75,12 @@ struct ModelRederivation {
 [[nodiscard]] ModelRederivation rederive_bound_models(std::string_view scenario_text,
                                                       const std::string& scenario_file,
                                                       std::span<const BoundEntry> entries);
+
+/// The same for a certificate whose source is a model file (`twtlkit verify --cert`): re-reads
+/// `model_text` and compares every entry's model with it (first_model_difference) and every
+/// claim's initial state with the file's "initial". A file that does not read as a model is a
+/// note (rederived = false), not a violation. O(text + transitions · log d).
+[[nodiscard]] ModelRederivation recheck_model_source(std::string_view model_text, const std::string& model_file,
+                                                     std::span<const BoundEntry> entries);
 
 }  // namespace twtlkit::verify
