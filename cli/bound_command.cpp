@@ -130,6 +130,11 @@ int run_bound(const BoundArgs& a) {
     }
   }
   const auto horizon = static_cast<std::uint32_t>(sc.episode_length);
+  // Refuse an output that could not be written before computing, not after (written at the end).
+  if (!a.cert.empty() && !check_writable(a.cert, a.force, error)) {
+    std::cerr << "twtlkit bound: " << error << "\n";
+    return 2;
+  }
 
   const auto t_start = std::chrono::steady_clock::now();
   std::map<std::size_t, std::unique_ptr<mdp::GridModel>> grids;  // per robot type

@@ -32,6 +32,30 @@ std::optional<std::string> read_text(const std::string& path, std::string& error
   return content;
 }
 
+bool check_writable(const std::string& path, bool overwrite, std::string& error) {
+  if (path == "-") return true;
+  if (path.empty()) {
+    error = "an output file name is empty";
+    return false;
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = path + ": is a directory";
+    return false;
+  }
+  // The same test as write_text's, so the early answer is the late one.
+  if (!overwrite && std::filesystem::exists(path, ec)) {
+    error = path + ": exists; pass --force to replace it";
+    return false;
+  }
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    error = path + ": cannot open for writing (no directory " + parent.string() + ")";
+    return false;
+  }
+  return true;
+}
+
 bool write_text(const std::string& path, const std::string& content, bool overwrite,
                 std::string& error) {
   if (path == "-") {

@@ -16,4 +16,10 @@ namespace twtlkit::cli {
 [[nodiscard]] bool write_text(const std::string& path, const std::string& content, bool overwrite,
                               std::string& error);
 
+/// Checks, before a long computation, that write_text(path, …, overwrite) will not refuse: "-"
+/// is always fine; an existing path needs `overwrite` (the same message as write_text); a
+/// directory or a missing parent directory is refused too. Writes nothing; the final write still
+/// goes through write_text (the file may appear in between).
+[[nodiscard]] bool check_writable(const std::string& path, bool overwrite, std::string& error);
+
 }  // namespace twtlkit::cli

@@ -107,6 +107,16 @@ int run_verify(const VerifyArgs& a) {
       return 2;
     }
   }
+  // Refuse an output that could not be written before computing, not after (written at the end).
+  if (!a.cert.empty() && !a.policy_out.empty() && a.cert != "-" && a.cert == a.policy_out) {
+    std::cerr << "twtlkit verify: --cert and --policy-out name the same file " << a.cert << "\n";
+    return 2;
+  }
+  for (const std::string* out : {&a.cert, &a.policy_out})
+    if (!out->empty() && !check_writable(*out, a.force, error)) {
+      std::cerr << "twtlkit verify: " << error << "\n";
+      return 2;
+    }
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto fast = verify::robust_reachability(model, file.goal, a.horizons,
