@@ -74,7 +74,7 @@ int audit_bound(const std::string& text, const std::string& format, const std::s
   const std::string trusted =
       r.model_rederived
           ? "the claims are checked exactly against the interval models written in the certificate, "
-            "and each of these was rebuilt from the source file and found identical"
+            "and each of these was rebuilt from the source file and compared with it exactly"
           : "the claims are checked exactly against the interval model written in the certificate; that "
             "this model is the Assumption-1 model of the source is not re-derived (" + r.model_note + ")";
   if (r.malformed) {
