@@ -7,6 +7,7 @@ twtlkit_module(alloc
     src/exact.cpp
     src/solve.cpp
     src/ipopt.cpp
+    src/interior_point.cpp
     src/cbc.cpp
     src/global.cpp
     src/generate.cpp
@@ -16,5 +17,5 @@ twtlkit_module(alloc
     # the bi-level loop (Alg. 2/3) and the case studies of §5
     src/robot_agent.cpp src/coordinator.cpp src/simulation.cpp src/static_bounds.cpp src/case_study.cpp
   DEPS twtlkit::verify
-  PRIVATE_DEPS PkgConfig::IPOPT PkgConfig::CBC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+  PRIVATE_DEPS Eigen3::Eigen PkgConfig::IPOPT PkgConfig::CBC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
 )

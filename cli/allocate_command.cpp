@@ -1,5 +1,5 @@
-// twtlkit allocate INSTANCE.json [--mode stochastic|deterministic|global] [--gap G] [--time-limit S]
-//                  [--cert FILE] [--force] [--format table|json]
+// twtlkit allocate INSTANCE.json [--mode stochastic|deterministic|global] [--solver interior-point|ipopt]
+//                  [--gap G] [--time-limit S] [--cert FILE] [--force] [--format table|json]
 // Solves the allocation problem (3)/(4) of the paper (§4.1) for an instance file (alloc/instance_io.hpp)
 // and prints the allocation; every reported allocation was checked exactly (rationals).
 // JSON output: {"status": "optimal"|"feasible"|"infeasible"|"unknown", "mode", "objective",
@@ -32,6 +32,7 @@ namespace {
 struct AllocateArgs {
   std::string instance;
   std::string mode = "stochastic";
+  std::string solver = "interior-point";
   double gap = 1e-6;
   double time_limit = 60.0;
   std::string cert;
@@ -113,6 +114,7 @@ int run_allocate(const AllocateArgs& a) {
     return 2;
   }
   alloc::SolveOptions options;
+  if (a.solver == "ipopt") options.local_solver = alloc::LocalSolver::Ipopt;
   if (a.mode == "stochastic") options.mode = alloc::Mode::Stochastic;
   else if (a.mode == "deterministic") options.mode = alloc::Mode::Deterministic;
   else if (a.mode == "global") options.mode = alloc::Mode::Global;
@@ -193,7 +195,11 @@ void register_allocate(CLI::App& app, Context& context) {
   CLI::App* cmd = app.add_subcommand(
       "allocate", "Allocate TWTL tasks to robots (problem (3) with lower bounds); answers are checked exactly.");
   cmd->add_option("instance", args->instance, "instance file (JSON; '-' = stdin)")->required();
-  cmd->add_option("--mode", args->mode, "stochastic (default, Ipopt), deterministic (0-1, Cbc) or global (B&B)");
+  cmd->add_option("--mode", args->mode, "stochastic (default, interior point), deterministic (0-1, Cbc) or global (B&B)");
+  cmd->add_option("--solver", args->solver,
+                  "local NLP solver of the stochastic and global modes: interior-point (own, default; falls back "
+                  "to Ipopt if it does not converge) or ipopt")
+      ->check(CLI::IsMember({"interior-point", "ipopt"}));
   cmd->add_option("--gap", args->gap, "global mode: relative gap to stop at (default 1e-6)");
   cmd->add_option("--time-limit", args->time_limit, "seconds (default 60)");
   cmd->add_option("--cert", args->cert, "write an allocation certificate (JSON) to this file");

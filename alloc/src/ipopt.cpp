@@ -213,13 +213,13 @@ Ipopt::IpoptApplication* shared_application() {
 
 }  // namespace
 
-IpoptOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
+LocalOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
                          const std::vector<double>* start, const std::vector<double>* lo,
                          const std::vector<double>* hi, int max_iterations, double time_limit) {
   // Every Ipopt call, including creating the shared application and the MUMPS init/terminate inside
   // OptimizeTNLP (the previous solve's algorithm is released there), happens under this lock.
   std::lock_guard<std::mutex> lock(ipopt_mutex());
-  IpoptOutcome out;
+  LocalOutcome out;
   Ipopt::IpoptApplication* app = shared_application();
   if (app == nullptr) {
     out.status = "ipopt initialization failed";

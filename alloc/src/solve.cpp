@@ -71,6 +71,14 @@ const char* to_string(Mode mode) {
   return "?";
 }
 
+const char* to_string(LocalSolver solver) {
+  switch (solver) {
+    case LocalSolver::InteriorPoint: return "interior-point";
+    case LocalSolver::Ipopt: return "ipopt";
+  }
+  return "?";
+}
+
 const char* to_string(SolveStatus status) {
   switch (status) {
     case SolveStatus::Optimal: return "optimal";
@@ -212,15 +220,57 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
 
   switch (options.mode) {
     case Mode::Stochastic: {
+      // One local solve: the own interior-point method (μ₀ = mu_init), or Ipopt (also when the former
+      // fails).
+      const auto local_solve = [&](const std::vector<double>& rhs, const std::vector<double>* start, double mu_init) {
+        if (options.local_solver == LocalSolver::InteriorPoint) {
+          detail::InteriorPointOptions io;
+          io.max_iterations = options.max_iterations;
+          io.mu_init = mu_init;
+          auto own = detail::interior_point_solve(p, rhs, start, io);
+          if (own.converged) {
+            own.status = "interior point, " + own.status;
+            return own;
+          }
+          auto fallback = detail::ipopt_solve(p, rhs, start, nullptr, nullptr, options.max_iterations,
+                                              std::max(0.01, options.time_limit - elapsed()));
+          fallback.status = "Ipopt after the interior-point method stopped (" + own.status + "), " + fallback.status;
+          return fallback;
+        }
+        auto ipopt = detail::ipopt_solve(p, rhs, start, nullptr, nullptr, options.max_iterations,
+                                         std::max(0.01, options.time_limit - elapsed()));
+        ipopt.status = "Ipopt, " + ipopt.status;
+        return ipopt;
+      };
+      // Starting points. Ipopt: the warm start when given, else the uniform point. The own solver is
+      // cheap enough for a multistart: the warm start when given, and the uniform point with two
+      // initial barrier parameters (they follow different central paths into different local optima;
+      // on small random instances this reaches the global optimum more often than one start), keeping
+      // the best exactly verified point, so the answer never depends on history alone.
+      struct Start {
+        const std::vector<double>* point;
+        double mu_init;
+      };
+      std::vector<Start> starts;
+      if (warm != nullptr) starts.push_back({warm, 0.1});
+      if (options.local_solver == LocalSolver::InteriorPoint) {
+        starts.push_back({nullptr, 0.1});
+        starts.push_back({nullptr, 1.0});
+      } else if (warm == nullptr) {
+        starts.push_back({nullptr, 0.1});
+      }
       std::optional<Allocation> found;
-      for (double margin : {options.safety_margin, 1e3 * options.safety_margin + 1e-9}) {
-        auto local = detail::ipopt_solve(p, log_rhs(p, margin), warm, nullptr, nullptr, options.max_iterations,
-                                         options.time_limit);
-        if (local.x.size() == n * cols) found = detail::round_and_repair(p, local.x);
-        if (found) {
-          r.status = SolveStatus::Feasible;
-          r.message = "Ipopt local optimum (" + local.status + ", " + std::to_string(local.iterations) +
-                      " iterations), rounded and verified exactly";
+      for (const Start& start : starts) {
+        for (double margin : {options.safety_margin, 1e3 * options.safety_margin + 1e-9}) {
+          auto local = local_solve(log_rhs(p, margin), start.point, start.mu_init);
+          auto point = local.x.size() == n * cols ? detail::round_and_repair(p, local.x) : std::nullopt;
+          if (!point) continue;
+          if (!found || objective_value(p, *point) > objective_value(p, *found)) {
+            found = std::move(point);
+            r.status = SolveStatus::Feasible;
+            r.message = local.status + " (" + std::to_string(local.iterations) + " iterations" +
+                        (start.point != nullptr ? ", warm start" : "") + "), rounded and verified exactly";
+          }
           break;
         }
       }
@@ -228,12 +278,11 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
         found = feasibility_search(std::max(0.1, options.time_limit - elapsed()));
         if (found) {
           // Polish from the feasible point.
-          auto local = detail::ipopt_solve(p, log_rhs(p, options.safety_margin), &found->p, nullptr, nullptr,
-                                           options.max_iterations, std::max(0.1, options.time_limit - elapsed()));
+          auto local = local_solve(log_rhs(p, options.safety_margin), &found->p, 0.1);
           auto polished = local.x.size() == n * cols ? detail::round_and_repair(p, local.x) : std::nullopt;
           if (polished && objective_value(p, *polished) >= objective_value(p, *found)) found = polished;
           r.status = SolveStatus::Feasible;
-          r.message = "Ipopt found no feasible point; branch and bound did, then Ipopt polished it";
+          r.message = "the local solver found no feasible point; branch and bound did, then it was polished";
         } else if (r.status != SolveStatus::Infeasible) {
           r.status = SolveStatus::Unknown;
           r.message = "no feasible point found within the limits; infeasibility not proven";

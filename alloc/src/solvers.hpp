@@ -18,8 +18,9 @@ struct LogTerm {
 };
 [[nodiscard]] LogTerm log_term(double x, double l);
 
-struct IpoptOutcome {
-  bool converged = false;  ///< Ipopt reported success / acceptable level
+/// Result of a local solve (Ipopt or the own interior-point method).
+struct LocalOutcome {
+  bool converged = false;  ///< the solver reported success / acceptable level
   std::vector<double> x;   ///< N × (K+1)
   double objective = 0.0;
   std::string status;
@@ -29,9 +30,31 @@ struct IpoptOutcome {
 /// Ipopt on the log form. rhs[k] = log(1 − P_k) − margin, or +inf for a vacuous task.
 /// lo/hi (optional, N×(K+1)) restrict the box; start (optional) is the initial point (warm start).
 /// Serialized by the global Ipopt mutex.
-[[nodiscard]] IpoptOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
+[[nodiscard]] LocalOutcome ipopt_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
                                        const std::vector<double>* start, const std::vector<double>* lo,
                                        const std::vector<double>* hi, int max_iterations, double time_limit);
+
+/// Options of the own interior-point method (interior_point.cpp). Cold starts use Ipopt's defaults
+/// (μ₀ = 0.1, bound push 10⁻²); a warm start is pushed only slightly into the interior so that the
+/// solve stays near the given point.
+struct InteriorPointOptions {
+  int max_iterations = 300;
+  double tol = 1e-9;  ///< scaled KKT error at which the solve stops (Ipopt's `tol`)
+  double mu_init = 0.1;
+  double bound_push = 1e-2;
+  double warm_mu_init = 1e-4;
+  double warm_bound_push = 1e-6;
+  double phase1_margin = 1e-3;  ///< phase 1 stops at max_r (g_r − c_r) < −phase1_margin
+};
+/// Above this many non-vacuous tasks the dense K'×K' Schur complement is not worth it; use Ipopt.
+inline constexpr std::size_t kInteriorPointMaxTasks = 64;
+
+/// The own primal-dual interior-point method on the same log-form model as ipopt_solve (x ≥ 0 only,
+/// no box). O(N·K'² + K'³) per iteration, reentrant (no global state), so solves may run in parallel.
+/// rhs as for ipopt_solve; start (optional, N×(K+1)) is a warm start.
+[[nodiscard]] LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::vector<double>& rhs,
+                                                const std::vector<double>* start,
+                                                const InteriorPointOptions& options);
 
 struct MilpOutcome {
   enum class Status { Optimal, Infeasible, Limit, Error } status = Status::Error;

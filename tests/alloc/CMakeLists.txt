@@ -14,4 +14,5 @@ twtlkit_test(alloc_tests
     alloc_solve_test.cpp
     alloc_certificate_test.cpp
     alloc_replan_test.cpp
+    alloc_local_solver_test.cpp
   DEPS twtlkit::alloc nlohmann_json::nlohmann_json)

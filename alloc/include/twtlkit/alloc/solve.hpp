@@ -5,8 +5,9 @@
 //                                       Σ_k P[i][k] = 1,  P[i][k] ≥ 0.
 //
 // Modes:
-//  * Stochastic (the paper's): a local optimum by Ipopt (interior point, exact first and second
-//    derivatives) on the log form Σ_i log(1 − P·L) ≤ log(1 − P_k) − margin. Not proven optimal.
+//  * Stochastic (the paper's): a local optimum by an interior-point method (twtlkit's own, or Ipopt;
+//    exact first and second derivatives) on the log form Σ_i log(1 − P·L) ≤ log(1 − P_k) − margin.
+//    Not proven optimal.
 //  * Deterministic: P ∈ {0, 1}; the 0–1 program Σ_i x·(−log(1 − L)) ≥ −log(1 − P_k), one task per
 //    robot, solved to proven optimality by Cbc (COIN-OR branch and cut over Clp LPs).
 //  * Global: spatial branch and bound; each −log(1 − L·x) is convex, so its chord on a box over-
@@ -19,7 +20,7 @@
 // reported as feasible. Infeasible instances (Assumption 2 fails) report which tasks cannot be met.
 //
 // Thread safety: all Ipopt solves in the process are serialized by one global mutex (MUMPS in
-// Ipopt 3.11 is not thread-safe); the other code is reentrant.
+// Ipopt 3.11 is not thread-safe); the other code, including the own interior-point solver, is reentrant.
 
 #include <cstdint>
 #include <functional>
@@ -32,6 +33,13 @@
 namespace twtlkit::alloc {
 
 enum class Mode { Stochastic, Deterministic, Global };
+/// The local NLP solver of stochastic mode (and of the global mode's incumbent).
+///  * InteriorPoint: twtlkit's own primal-dual interior-point method for this problem's structure
+///    (O(N·K² + K³) per iteration, no global lock, so parallel solves scale); solves from the uniform
+///    point and, when a warm start is given, from it too, keeping the better point. Falls back to Ipopt
+///    when it does not converge, and uses Ipopt outright above 64 non-vacuous tasks.
+///  * Ipopt: Ipopt 3.11 (MUMPS), one solve from the warm start or the uniform point; serialized.
+enum class LocalSolver { InteriorPoint, Ipopt };
 enum class SolveStatus {
   Optimal,     ///< proven optimal (deterministic; global within the requested gap)
   Feasible,    ///< exactly feasible, optimality not proven (stochastic local optimum; global at a limit)
@@ -40,10 +48,12 @@ enum class SolveStatus {
 };
 
 [[nodiscard]] const char* to_string(Mode mode);
+[[nodiscard]] const char* to_string(LocalSolver solver);
 [[nodiscard]] const char* to_string(SolveStatus status);
 
 struct SolveOptions {
   Mode mode = Mode::Stochastic;
+  LocalSolver local_solver = LocalSolver::InteriorPoint;
   double gap = 1e-6;            ///< global: stop when (upper − objective) ≤ gap·max(1, |upper|)
   double time_limit = 60.0;     ///< seconds (global and deterministic; Ipopt has its own cap too)
   double safety_margin = 1e-9;  ///< subtracted from log(1 − P_k) in the float models

@@ -1,0 +1,165 @@
+// The stochastic mode's two local solvers (own interior point, Ipopt) against independent oracles:
+// the closed-form optimum of one robot and one task, the global branch and bound on small random
+// instances (how often each reaches the proven optimum), each other on the Case 2 instances, and
+// thread safety / determinism of the own solver.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "twtlkit/alloc/generate.hpp"
+#include "twtlkit/alloc/solve.hpp"
+
+namespace {
+
+using namespace twtlkit::alloc;
+
+SolveOptions stochastic(LocalSolver solver) {
+  SolveOptions o;
+  o.mode = Mode::Stochastic;
+  o.local_solver = solver;
+  o.time_limit = 10;
+  return o;
+}
+
+bool found(const AllocationResult& r) {
+  return (r.status == SolveStatus::Feasible || r.status == SolveStatus::Optimal) && r.exactly_verified;
+}
+
+// SplitMix64, so the instances are the same everywhere.
+struct Rng {
+  std::uint64_t s;
+  double uniform() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+};
+
+TEST(LocalSolvers, OneRobotOneTaskMatchesTheClosedForm) {
+  // max V_a·x + V_0·(1 − x) s.t. x·L ≥ P: x* = 1 if V_a ≥ V_0, else P/L (feasible iff P ≤ L).
+  Rng rng{7};
+  int checked = 0;
+  for (int c = 0; c < 200; ++c) {
+    const double l = 0.05 + 0.95 * rng.uniform(), t = 0.95 * l * rng.uniform();
+    const double va = 10 * rng.uniform(), v0 = 10 * rng.uniform();
+    const auto p = make_problem("one", {"a"}, {t}, {"r"}, {va, v0}, {l});
+    const double x = va >= v0 ? 1.0 : t / l;
+    const double best = va * x + v0 * (1 - x);
+    for (LocalSolver s : {LocalSolver::InteriorPoint, LocalSolver::Ipopt}) {
+      const auto r = solve_allocation(p, stochastic(s));
+      ASSERT_TRUE(found(r)) << to_string(s) << ": " << r.message;
+      EXPECT_LE(r.objective, best + 1e-12 * std::max(1.0, best)) << to_string(s) << " case " << c;
+      // Within the solvers' tolerances (KKT error 1e-9, log-threshold margin 1e-9, 2^-40 grid).
+      EXPECT_NEAR(r.objective, best, 1e-6 * std::max(1.0, best)) << to_string(s) << " case " << c;
+      if (s == LocalSolver::InteriorPoint) {
+        EXPECT_NE(r.message.find("interior point"), std::string::npos) << r.message;  // no fallback
+      }
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200);
+}
+
+TEST(LocalSolvers, ReachTheGlobalOptimumAsOftenAsIpopt) {
+  // Small random instances (N = 2..7, K = 1..4) solved to a proven gap of 1e-7 by the spatial branch
+  // and bound; each local solver's answer is a feasible point, so it is ≤ the global upper bound;
+  // count how often it is within 1e-6 of the global optimum.
+  int instances = 0, own_hits = 0, ipopt_hits = 0, own_fallbacks = 0;
+  double own_loss = 0.0, ipopt_loss = 0.0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    RandomInstanceOptions o;
+    o.robots = 2 + seed % 6;
+    o.tasks = 1 + seed % 4;
+    o.seed = 9000 + seed;
+    o.l_lo = 0.2;
+    o.l_hi = 0.99;
+    const auto p = random_instance(o);
+    SolveOptions g = stochastic(LocalSolver::Ipopt);
+    g.mode = Mode::Global;
+    g.gap = 1e-7;
+    g.time_limit = 5;
+    const auto global = solve_allocation(p, g);
+    if (global.status != SolveStatus::Optimal) continue;  // infeasible, or not closed in time
+    ++instances;
+    const double scale = std::max(1.0, std::fabs(*global.upper_bound));
+    const auto own = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
+    const auto ipopt = solve_allocation(p, stochastic(LocalSolver::Ipopt));
+    ASSERT_TRUE(found(own)) << p.name << ": " << own.message;
+    ASSERT_TRUE(found(ipopt)) << p.name << ": " << ipopt.message;
+    EXPECT_LE(own.objective, *global.upper_bound + 1e-7 * scale) << p.name;
+    EXPECT_LE(ipopt.objective, *global.upper_bound + 1e-7 * scale) << p.name;
+    own_hits += own.objective >= global.objective - 1e-6 * scale;
+    ipopt_hits += ipopt.objective >= global.objective - 1e-6 * scale;
+    own_loss += (global.objective - own.objective) / scale;
+    ipopt_loss += (global.objective - ipopt.objective) / scale;
+    own_fallbacks += own.message.find("interior point") == std::string::npos;
+  }
+  std::printf("instances %d: global optimum reached by interior point %d, Ipopt %d; mean relative loss %.2e vs %.2e; "
+              "interior-point fallbacks to Ipopt %d\n",
+              instances, own_hits, ipopt_hits, own_loss / instances, ipopt_loss / instances, own_fallbacks);
+  ASSERT_GE(instances, 40);
+  EXPECT_GE(own_hits, ipopt_hits - instances / 20);
+  EXPECT_LE(own_loss, ipopt_loss + 0.01 * instances);
+  EXPECT_LE(own_fallbacks, instances / 20);
+}
+
+TEST(LocalSolvers, Case2ObjectivesAreComparableToIpopt) {
+  // The Case 2 family (N = 8..48) with five seeds: the own solver's objective is never more than
+  // 1 % below Ipopt's (both are local optima) and on average not below it.
+  double sum_difference = 0.0;
+  int compared = 0;
+  for (std::size_t copies = 1; copies <= 6; ++copies)
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto p = case2_instance(copies, seed);
+      const auto own = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
+      const auto ipopt = solve_allocation(p, stochastic(LocalSolver::Ipopt));
+      ASSERT_TRUE(found(own)) << p.name << ": " << own.message;
+      ASSERT_TRUE(found(ipopt)) << p.name << ": " << ipopt.message;
+      const double rel = (own.objective - ipopt.objective) / std::max(1.0, std::fabs(ipopt.objective));
+      EXPECT_GE(rel, -1e-2) << p.name << " copies " << copies << " seed " << seed;
+      sum_difference += rel;
+      ++compared;
+    }
+  std::printf("case 2: mean relative objective difference (interior point − Ipopt) %.3e over %d instances\n",
+              sum_difference / compared, compared);
+  EXPECT_GE(sum_difference / compared, 0.0);
+}
+
+TEST(LocalSolvers, InteriorPointIsReentrantAndDeterministic) {
+  // No global state: four threads solving different instances at once give bit-identical answers to
+  // the sequential solves.
+  std::vector<AllocationProblem> problems;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) problems.push_back(case2_instance(1 + seed % 3, seed));
+  std::vector<AllocationResult> sequential, parallel(problems.size());
+  for (const auto& p : problems) sequential.push_back(solve_allocation(p, stochastic(LocalSolver::InteriorPoint)));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < problems.size(); ++t)
+    threads.emplace_back([&, t] {
+      for (int repeat = 0; repeat < 5; ++repeat)
+        parallel[t] = solve_allocation(problems[t], stochastic(LocalSolver::InteriorPoint));
+    });
+  for (auto& th : threads) th.join();
+  for (std::size_t t = 0; t < problems.size(); ++t) {
+    ASSERT_TRUE(found(sequential[t]));
+    EXPECT_EQ(sequential[t].allocation.p, parallel[t].allocation.p) << t;
+  }
+}
+
+TEST(LocalSolvers, ManyTasksGoToIpopt) {
+  // Above 64 non-vacuous tasks the own solver declines and Ipopt answers.
+  RandomInstanceOptions o;
+  o.robots = 70;
+  o.tasks = 70;
+  o.seed = 3;
+  o.t_lo = 0.05;
+  o.t_hi = 0.1;
+  const auto p = random_instance(o);
+  const auto r = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
+  ASSERT_TRUE(found(r)) << r.message;
+  EXPECT_NE(r.message.find("Ipopt"), std::string::npos) << r.message;
+}
+
+}  // namespace
