@@ -29,7 +29,8 @@ BoundProduct bound_product(const mdp::LabeledMdp& mdp, const automata::Dfa& norm
   }
   mdp::ProductMdp pair = mdp::build_product(mdp, normal, *relaxed, po);
   const mdp::ProductMdp relaxed_product = mdp::build_product(mdp, *relaxed, po);
-  mdp::Policy pi = mdp::policy_from_secondary(pair, relaxed_product, mdp::pi_eps_policy(relaxed_product));
+  mdp::Policy pi =
+      mdp::policy_from_secondary(pair, relaxed_product, mdp::pi_eps_policy(relaxed_product));
   return BoundProduct{std::move(pair), std::move(pi)};
 }
 
@@ -40,12 +41,14 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 // Per state: action name → choice index.
 std::map<std::string, std::uint32_t> choices_by_action(const IntervalModel& m, ModelState s) {
   std::map<std::string, std::uint32_t> out;
-  for (std::uint32_t c = m.choice_begin(s); c < m.choice_end(s); ++c) out.emplace(m.action_name(c), c);
+  for (std::uint32_t c = m.choice_begin(s); c < m.choice_end(s); ++c)
+    out.emplace(m.action_name(c), c);
   return out;
 }
 
 std::string choice_label(const IntervalModel& m, ModelState s, const std::string& action) {
-  return "state " + quote(m.state_name(s)) + (m.type() == ModelType::Imdp ? ", action " + quote(action) : "");
+  return "state " + quote(m.state_name(s)) +
+         (m.type() == ModelType::Imdp ? ", action " + quote(action) : "");
 }
 
 }  // namespace
@@ -61,7 +64,9 @@ std::optional<std::string> first_model_difference(const IntervalModel& embedded,
   std::vector<std::uint32_t> to_derived(embedded.num_states());
   for (std::uint32_t i = 0; i < embedded.num_states(); ++i) {
     const auto d = derived.find_state(embedded.state_name(ModelState(i)));
-    if (!d) return "state " + quote(embedded.state_name(ModelState(i))) + " is not in the re-derived model";
+    if (!d)
+      return "state " + quote(embedded.state_name(ModelState(i))) +
+             " is not in the re-derived model";
     to_derived[i] = d->value();
   }
   if (embedded.num_states() != derived.num_states()) {
@@ -69,8 +74,10 @@ std::optional<std::string> first_model_difference(const IntervalModel& embedded,
       if (!embedded.find_state(derived.state_name(ModelState(j))))
         return "the re-derived state " + quote(derived.state_name(ModelState(j))) +
                " is missing from the certificate";
-    return "the certificate has " + std::to_string(embedded.num_states()) + " states, the re-derived model " +
-           std::to_string(derived.num_states());  // only with duplicate names, which the reader rejects
+    return "the certificate has " + std::to_string(embedded.num_states()) +
+           " states, the re-derived model " +
+           std::to_string(
+               derived.num_states());  // only with duplicate names, which the reader rejects
   }
   for (std::uint32_t i = 0; i < embedded.num_states(); ++i) {
     const ModelState s(i), t(to_derived[i]);
@@ -78,16 +85,19 @@ std::optional<std::string> first_model_difference(const IntervalModel& embedded,
     const bool dg = t.index() < derived_goal.size() && derived_goal[t.index()];
     if (eg != dg)
       return "state " + quote(embedded.state_name(s)) + " is " + (eg ? "" : "not ") +
-             "a goal state in the certificate but " + (dg ? "" : "not ") + "in the re-derived model";
+             "a goal state in the certificate but " + (dg ? "" : "not ") +
+             "in the re-derived model";
     const auto ec = choices_by_action(embedded, s);
     const auto dc = choices_by_action(derived, t);
     for (const auto& [action, c] : dc)
       if (!ec.count(action))
-        return choice_label(derived, t, action) + ": the re-derived choice is missing from the certificate";
+        return choice_label(derived, t, action) +
+               ": the re-derived choice is missing from the certificate";
     for (const auto& [action, c] : ec) {
       const auto it = dc.find(action);
       if (it == dc.end())
-        return choice_label(embedded, s, action) + ": the certificate's choice is not in the re-derived model";
+        return choice_label(embedded, s, action) +
+               ": the certificate's choice is not in the re-derived model";
       // Successors of the derived choice by derived target index (rows are sorted by target).
       const std::uint32_t dc_choice = it->second;
       std::unordered_map<std::uint32_t, std::size_t> derived_row;
@@ -132,7 +142,8 @@ class Rederiver {
     std::vector<ModelState> initial;  ///< per start cell
   };
 
-  const Rebuilt& rebuild(std::size_t robot, std::size_t task, bool pi_eps, const BoundDerivation& d) {
+  const Rebuilt& rebuild(std::size_t robot, std::size_t task, bool pi_eps,
+                         const BoundDerivation& d) {
     const std::size_t type = sc_.robots[robot].type;
     std::vector<std::pair<std::int32_t, std::int32_t>> cells;
     for (const auto& c : d.start_cells) cells.emplace_back(c.row, c.col);
@@ -150,11 +161,13 @@ class Rederiver {
     }
     if (starts.empty()) throw std::invalid_argument("the derivation lists no start cell");
     auto& normal = dfas_[task];
-    if (!normal) normal = std::make_unique<automata::Dfa>(automata::to_dfa(*sc_.tasks[task].formula));
+    if (!normal)
+      normal = std::make_unique<automata::Dfa>(automata::to_dfa(*sc_.tasks[task].formula));
     const automata::Dfa* relaxed = nullptr;
     if (d.pi_eps_on == PiEpsOn::Relaxed) {
       auto& r = relaxed_dfas_[task];
-      if (!r) r = std::make_unique<automata::Dfa>(automata::to_relaxed_dfa(*sc_.tasks[task].formula));
+      if (!r)
+        r = std::make_unique<automata::Dfa>(automata::to_relaxed_dfa(*sc_.tasks[task].formula));
       relaxed = r.get();
     }
     const BoundProduct bp = bound_product(grid->mdp, *normal, relaxed, starts);
@@ -172,25 +185,30 @@ class Rederiver {
   const mdp::Scenario& sc_;
   std::map<std::size_t, std::unique_ptr<mdp::GridModel>> grids_;
   std::map<std::size_t, std::unique_ptr<automata::Dfa>> dfas_, relaxed_dfas_;
-  std::map<std::tuple<std::size_t, std::size_t, bool, bool, std::vector<std::pair<std::int32_t, std::int32_t>>>,
+  std::map<std::tuple<std::size_t, std::size_t, bool, bool,
+                      std::vector<std::pair<std::int32_t, std::int32_t>>>,
            std::unique_ptr<Rebuilt>>
       rebuilt_;
 };
 
 // The first way entry `e` disagrees with the scenario, or nullopt.
-std::optional<std::string> entry_difference(const mdp::Scenario& sc, Rederiver& rederiver, const BoundEntry& e) {
+std::optional<std::string> entry_difference(const mdp::Scenario& sc, Rederiver& rederiver,
+                                            const BoundEntry& e) {
   const auto robot = mdp::find_robot(sc, e.robot);
   if (!robot) return "robot " + quote(e.robot) + " is not in the scenario";
   const auto task = mdp::find_task(sc, e.task);
   if (!task) return "task " + quote(e.task) + " is not in the scenario";
   const std::string formula = logic::to_string(*sc.tasks[*task].formula);
   if (e.formula != formula)
-    return "formula " + quote(e.formula) + " in the certificate, the scenario's task is " + quote(formula);
+    return "formula " + quote(e.formula) + " in the certificate, the scenario's task is " +
+           quote(formula);
   const ExactNumber eps = exact_epsilon(sc.robot_types[sc.robots[*robot].type].epsilon_estimate);
   if (e.epsilon != eps.text)
-    return "epsilon_i " + e.epsilon + " in the certificate, the scenario's robot type has " + eps.text;
+    return "epsilon_i " + e.epsilon + " in the certificate, the scenario's robot type has " +
+           eps.text;
   if (e.horizon != sc.episode_length)
-    return "horizon " + std::to_string(e.horizon) + " in the certificate, the scenario's episode length is " +
+    return "horizon " + std::to_string(e.horizon) +
+           " in the certificate, the scenario's episode length is " +
            std::to_string(sc.episode_length);
   const bool pi_eps = e.policy == "pi-eps";
   if (!pi_eps && e.policy != "robust-optimal")
@@ -200,7 +218,8 @@ std::optional<std::string> entry_difference(const mdp::Scenario& sc, Rederiver& 
     return "quantifier " + std::string(to_string(e.quantifier)) + " for policy " + quote(e.policy) +
            " (expected " + std::string(to_string(expected)) + ")";
   const auto& rebuilt = rederiver.rebuild(*robot, *task, pi_eps, *e.derivation);
-  if (auto diff = first_model_difference(*e.model, *e.goal, rebuilt.model.model, rebuilt.model.goal))
+  if (auto diff =
+          first_model_difference(*e.model, *e.goal, rebuilt.model.model, rebuilt.model.goal))
     return diff;
   // Each claim is about the initial product state of its start cell.
   const auto& cells = e.derivation->start_cells;
@@ -214,42 +233,48 @@ std::optional<std::string> entry_difference(const mdp::Scenario& sc, Rederiver& 
     const std::string expected_initial = rebuilt.model.model.state_name(rebuilt.initial[k]);
     if (initial != expected_initial)
       return "claim for start " + claim.start + ": initial state " + quote(initial) +
-             " in the certificate, the start cell's initial product state is " + quote(expected_initial);
+             " in the certificate, the start cell's initial product state is " +
+             quote(expected_initial);
   }
   return std::nullopt;
 }
 
 }  // namespace
 
-ModelRederivation rederive_bound_models(std::string_view scenario_text, const std::string& scenario_file,
+ModelRederivation rederive_bound_models(std::string_view scenario_text,
+                                        const std::string& scenario_file,
                                         std::span<const BoundEntry> entries) {
   ModelRederivation out;
   for (std::size_t i = 0; i < entries.size(); ++i)
     if (!entries[i].derivation) {
-      out.note = "bound " + std::to_string(i) +
-                 " records no 'derivation' (certificate written before the audit re-derived models): "
-                 "the models could not be re-derived from " + scenario_file;
+      out.note =
+          "bound " + std::to_string(i) +
+          " records no 'derivation' (certificate written before the audit re-derived models): "
+          "the models could not be re-derived from " +
+          scenario_file;
       return out;
     }
   auto read = mdp::read_scenario(scenario_text, scenario_file);
   if (!read.scenario) {
-    out.note = "the scenario " + scenario_file + " does not parse (" +
-               (read.diagnostics.empty() ? std::string("no message") : read.diagnostics[0].message) +
-               "): the models could not be re-derived";
+    out.note =
+        "the scenario " + scenario_file + " does not parse (" +
+        (read.diagnostics.empty() ? std::string("no message") : read.diagnostics[0].message) +
+        "): the models could not be re-derived";
     return out;
   }
   const mdp::Scenario& sc = *read.scenario;
   Rederiver rederiver(sc);
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const BoundEntry& e = entries[i];
-    const std::string label = "bound " + std::to_string(i) + " (robot " + quote(e.robot) + ", task " +
-                              quote(e.task) + ", " + e.policy + ")";
+    const std::string label = "bound " + std::to_string(i) + " (robot " + quote(e.robot) +
+                              ", task " + quote(e.task) + ", " + e.policy + ")";
     try {
       if (auto diff = entry_difference(sc, rederiver, e))
         out.violations.push_back(label + ": the embedded model is not the one re-derived from " +
                                  scenario_file + ": " + *diff);
     } catch (const std::invalid_argument& ex) {
-      out.violations.push_back(label + ": cannot be re-derived from " + scenario_file + ": " + ex.what());
+      out.violations.push_back(label + ": cannot be re-derived from " + scenario_file + ": " +
+                               ex.what());
     } catch (const std::length_error& ex) {
       out.note = label + ": too large to re-derive (" + std::string(ex.what()) + ")";
       out.violations.clear();
@@ -270,30 +295,35 @@ ModelRederivation recheck_model_source(std::string_view model_text, const std::s
   ModelRederivation out;
   const auto read = read_model_json(model_text, model_file);
   if (!read.file) {
-    out.note = "the model file " + model_file + " does not read as a model (" +
-               (read.diagnostics.empty() ? std::string("no message") : read.diagnostics[0].message) +
-               "): the models could not be compared with it";
+    out.note =
+        "the model file " + model_file + " does not read as a model (" +
+        (read.diagnostics.empty() ? std::string("no message") : read.diagnostics[0].message) +
+        "): the models could not be compared with it";
     return out;
   }
   const ModelFile& source = *read.file;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const BoundEntry& e = entries[i];
-    const std::string label = "bound " + std::to_string(i) + ": the embedded model is not that of " + model_file + ": ";
+    const std::string label =
+        "bound " + std::to_string(i) + ": the embedded model is not that of " + model_file + ": ";
     if (auto diff = first_model_difference(*e.model, *e.goal, source.model, source.goal)) {
       out.violations.push_back(label + *diff);
       continue;
     }
-    const std::string expected = source.initial.valid() ? source.model.state_name(source.initial) : "";
+    const std::string expected =
+        source.initial.valid() ? source.model.state_name(source.initial) : "";
     for (const auto& claim : e.claims)
       if (e.model->state_name(claim.initial) != expected) {
-        out.violations.push_back(label + "a claim is about state " + quote(e.model->state_name(claim.initial)) +
+        out.violations.push_back(label + "a claim is about state " +
+                                 quote(e.model->state_name(claim.initial)) +
                                  ", the file's initial state is " + quote(expected));
         break;
       }
   }
   out.rederived = true;
   out.note = out.violations.empty()
-                 ? "every embedded model (" + std::to_string(entries.size()) + " entries) is identical to " + model_file
+                 ? "every embedded model (" + std::to_string(entries.size()) +
+                       " entries) is identical to " + model_file
                  : std::to_string(out.violations.size()) + " of " + std::to_string(entries.size()) +
                        " embedded models differ from " + model_file;
   return out;

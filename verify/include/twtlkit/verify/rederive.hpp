@@ -54,10 +54,9 @@ struct BoundProduct {
 /// '(0,2)|q3': upper endpoint 1/5 in the certificate, 3/10 re-derived"); nullopt when they are
 /// the same model (same states by name, model type, goal set, choices, successors and exact
 /// endpoints). O(transitions · log d).
-[[nodiscard]] std::optional<std::string> first_model_difference(const IntervalModel& embedded,
-                                                                const std::vector<bool>& embedded_goal,
-                                                                const IntervalModel& derived,
-                                                                const std::vector<bool>& derived_goal);
+[[nodiscard]] std::optional<std::string> first_model_difference(
+    const IntervalModel& embedded, const std::vector<bool>& embedded_goal,
+    const IntervalModel& derived, const std::vector<bool>& derived_goal);
 
 struct ModelRederivation {
   bool rederived = false;               ///< every entry was rebuilt and compared
@@ -80,7 +79,8 @@ struct ModelRederivation {
 /// `model_text` and compares every entry's model with it (first_model_difference) and every
 /// claim's initial state with the file's "initial". A file that does not read as a model is a
 /// note (rederived = false), not a violation. O(text + transitions · log d).
-[[nodiscard]] ModelRederivation recheck_model_source(std::string_view model_text, const std::string& model_file,
+[[nodiscard]] ModelRederivation recheck_model_source(std::string_view model_text,
+                                                     const std::string& model_file,
                                                      std::span<const BoundEntry> entries);
 
 }  // namespace twtlkit::verify
