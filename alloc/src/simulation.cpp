@@ -82,25 +82,15 @@ mdp::Scenario duplicate_robots(const mdp::Scenario& scenario, std::size_t factor
   return out;
 }
 
-namespace {
-/// Serializes whole solver calls of the simulation. alloc's own Ipopt lock covers Initialize and
-/// OptimizeTNLP, but the IpoptApplication (and its MUMPS instance) is created before and destroyed
-/// after that lock, and MUMPS's init/terminate are not thread-safe either: with two threads a run
-/// aborted inside DMUMPS ("MPI_ABORT called"). Holding this lock around the whole call avoids it.
-std::mutex& solver_mutex() {
-  static std::mutex m;
-  return m;
-}
-}  // namespace
 
 AllocationSolver stochastic_solver(SolveOptions base) {
   base.mode = Mode::Stochastic;
   return [base](const AllocationProblem& problem, const Allocation* warm) {
     SolveOptions o = base;
     if (warm) o.warm_start = *warm;
-    std::unique_lock lock(solver_mutex());
+    // No lock here: the own interior-point solver is reentrant and every Ipopt call (creation, solve,
+    // MUMPS init/terminate) is serialized inside alloc (ipopt.cpp).
     AllocationResult r = solve_allocation(problem, o);
-    lock.unlock();
     SolveReply reply;
     reply.feasible = r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible;
     reply.message = r.message;
@@ -163,9 +153,7 @@ Replanner stochastic_replanner(SolveOptions base) {
     }
     const AllocationProblem sub =
         make_problem(problem.name + "-replan", task_names, thresholds, robots, value, lower);
-    std::unique_lock lock(solver_mutex());
     const AllocationResult r = solve_allocation(sub, base);
-    lock.unlock();
     if (r.status != SolveStatus::Optimal && r.status != SolveStatus::Feasible) return std::nullopt;
     for (std::size_t j = 0; j < free_rows.size(); ++j)
       for (std::size_t k = 0; k <= k_count; ++k) out.at(free_rows[j], k) = r.allocation.at(j, k);
