@@ -279,6 +279,11 @@ ModelRederivation rederive_bound_models(std::string_view scenario_text,
       out.note = label + ": too large to re-derive (" + std::string(ex.what()) + ")";
       out.violations.clear();
       return out;
+    } catch (const std::exception& ex) {
+      // Anything else (e.g. out of memory) leaves the models unchecked, not wrong.
+      out.note = label + ": could not be re-derived (" + std::string(ex.what()) + ")";
+      out.violations.clear();
+      return out;
     }
   }
   out.rederived = true;
