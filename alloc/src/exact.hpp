@@ -42,6 +42,10 @@ struct ExactProblem {
 /// Exact margins of (4) for every task of `allocation` (task k, column k).
 [[nodiscard]] std::vector<Q> exact_margins(const ExactProblem& exact, const Allocation& allocation);
 
+/// round_and_repair (solvers.hpp) with the problem's exact values computed once by the caller.
+[[nodiscard]] std::optional<Allocation> round_and_repair(const AllocationProblem& problem, const ExactProblem& exact,
+                                                         const std::vector<double>& x);
+
 /// True iff every row of `allocation` sums to exactly 1 and every entry is ≥ 0 (in rationals).
 [[nodiscard]] bool exact_rows_ok(const Allocation& allocation);
 

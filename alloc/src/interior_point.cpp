@@ -47,6 +47,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Index = Eigen::Index;
+constexpr int kMaxRows = static_cast<int>(kInteriorPointMaxTasks);
+// The K'×K' Schur complement and its eigen-decomposition live in fixed-capacity storage: no heap
+// allocation per iteration (malloc/free were ~15 % of a small solve).
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
 
 /// The instance's structure: task rows, objective scaling.
 struct Structure {
@@ -227,10 +232,10 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
   double last_delta = 0.0;  // last nonzero inertia correction (Ipopt's δ_w^last)
   std::vector<double> rx(vars), rt(vars), d(vars), dx(vars), dz(vars), dy(n), ds(rows), dl(rows);
   std::vector<double> a(n), u(n), ry(n), e_diag(rows), x_trial(vars), g_trial, s_trial;
-  Eigen::MatrixXd schur(static_cast<Index>(rows), static_cast<Index>(rows));
+  SmallMatrix schur(static_cast<Index>(rows), static_cast<Index>(rows));
   Eigen::MatrixXd b_mat(static_cast<Index>(n), static_cast<Index>(rows));
-  Eigen::VectorXd rhs_l(static_cast<Index>(rows));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+  SmallVector rhs_l(static_cast<Index>(rows));
+  Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(static_cast<Index>(rows));
 
   for (int iter = 0;; ++iter) {
     res.iterations = iter;
@@ -329,7 +334,7 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
           if (eig.info() != Eigen::Success) singular = true;
         }
         if (!singular && rows > 0) {
-          const Eigen::VectorXd& values = eig.eigenvalues();
+          const auto& values = eig.eigenvalues();
           const double cutoff = 1e-13 * std::max(1.0, values.cwiseAbs().maxCoeff());
           for (Index q = 0; q < values.size(); ++q) {
             if (std::fabs(values(q)) <= cutoff) singular = true;
@@ -353,7 +358,7 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
             rhs_l(static_cast<Index>(r)) = w;
           }
           if (rows > 0) {
-            const Eigen::VectorXd sol =
+            const SmallVector sol =
                 eig.eigenvectors() * (eig.eigenvalues().cwiseInverse().asDiagonal() * (eig.eigenvectors().transpose() * rhs_l));
             for (std::size_t r = 0; r < rows; ++r) dl[r] = sol(static_cast<Index>(r));
           }

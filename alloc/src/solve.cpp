@@ -35,7 +35,37 @@ std::vector<double> log_rhs(const AllocationProblem& p, double margin) {
   return rhs;
 }
 
-void fill_report(const AllocationProblem& p, AllocationResult& r) {
+ExactCheck check_exact(const AllocationProblem& p, const detail::ExactProblem& exact, const Allocation& a) {
+  ExactCheck c;
+  if (a.robots != p.num_robots() || a.columns != p.num_tasks() + 1 || a.p.size() != a.robots * a.columns) return c;
+  c.rows_ok = detail::exact_rows_ok(a);
+  const auto margins = detail::exact_margins(exact, a);
+  c.constraints_ok = true;
+  for (std::size_t k = 0; k < margins.size(); ++k) {
+    c.margin.push_back(round_down(margins[k]));
+    if (margins[k] < 0) {
+      c.constraints_ok = false;
+      if (!c.first_violated) c.first_violated = TaskId(static_cast<std::uint32_t>(k));
+    }
+  }
+  return c;
+}
+
+InfeasibilityReport reachability(const AllocationProblem& p, const detail::ExactProblem& exact) {
+  InfeasibilityReport r;
+  const std::size_t n = p.num_robots();
+  const std::vector<Q> ones(n, Q(1));
+  for (std::size_t k = 0; k < p.num_tasks(); ++k) {
+    double log_prod = 0.0;
+    for (std::size_t i = 0; i < n; ++i) log_prod += p.l(i, k) >= 1 ? -INFINITY : std::log1p(-p.l(i, k));
+    r.max_probability.push_back(-std::expm1(log_prod));
+    if (detail::exact_task_margin(exact.l[k], ones, exact.threshold[k]) < 0)
+      r.unreachable.push_back(TaskId(static_cast<std::uint32_t>(k)));
+  }
+  return r;
+}
+
+void fill_report(const AllocationProblem& p, const detail::ExactProblem& exact, AllocationResult& r) {
   const std::size_t n = p.num_robots(), k_count = p.num_tasks();
   r.objective = objective_value(p, r.allocation);
   r.task_probability.assign(k_count, 0.0);
@@ -44,7 +74,7 @@ void fill_report(const AllocationProblem& p, AllocationResult& r) {
     for (std::size_t i = 0; i < n; ++i) log_prod += std::log1p(-r.allocation.at(i, k) * p.l(i, k));
     r.task_probability[k] = -std::expm1(log_prod);
   }
-  const ExactCheck check = check_allocation_exact(p, r.allocation);
+  const ExactCheck check = check_exact(p, exact, r.allocation);
   r.task_margin = check.margin;
   r.exactly_verified = check.rows_ok && check.constraints_ok;
   if (!r.exactly_verified) {
@@ -97,40 +127,21 @@ double objective_value(const AllocationProblem& p, const Allocation& a) {
 }
 
 ExactCheck check_allocation_exact(const AllocationProblem& p, const Allocation& a) {
-  ExactCheck c;
-  if (a.robots != p.num_robots() || a.columns != p.num_tasks() + 1 || a.p.size() != a.robots * a.columns) return c;
-  c.rows_ok = detail::exact_rows_ok(a);
-  const auto exact = detail::exact_problem(p);
-  const auto margins = detail::exact_margins(exact, a);
-  c.constraints_ok = true;
-  for (std::size_t k = 0; k < margins.size(); ++k) {
-    c.margin.push_back(round_down(margins[k]));
-    if (margins[k] < 0) {
-      c.constraints_ok = false;
-      if (!c.first_violated) c.first_violated = TaskId(static_cast<std::uint32_t>(k));
-    }
-  }
-  return c;
+  return check_exact(p, detail::exact_problem(p), a);
 }
 
 InfeasibilityReport single_task_reachability(const AllocationProblem& p) {
-  InfeasibilityReport r;
-  const std::size_t n = p.num_robots();
-  const auto exact = detail::exact_problem(p);
-  for (std::size_t k = 0; k < p.num_tasks(); ++k) {
-    double log_prod = 0.0;
-    for (std::size_t i = 0; i < n; ++i) log_prod += p.l(i, k) >= 1 ? -INFINITY : std::log1p(-p.l(i, k));
-    r.max_probability.push_back(-std::expm1(log_prod));
-    const std::vector<Q> ones(n, Q(1));
-    if (detail::exact_task_margin(exact.l[k], ones, exact.threshold[k]) < 0)
-      r.unreachable.push_back(TaskId(static_cast<std::uint32_t>(k)));
-  }
-  return r;
+  return reachability(p, detail::exact_problem(p));
 }
 
 namespace detail {
 
 std::optional<Allocation> round_and_repair(const AllocationProblem& p, const std::vector<double>& x) {
+  return round_and_repair(p, exact_problem(p), x);
+}
+
+std::optional<Allocation> round_and_repair(const AllocationProblem& p, const ExactProblem& exact,
+                                           const std::vector<double>& x) {
   const std::size_t n = p.num_robots(), k_count = p.num_tasks(), cols = k_count + 1;
   if (x.size() != n * cols) return std::nullopt;
   Allocation a{n, cols, std::vector<double>(n * cols, 0.0)};
@@ -152,7 +163,6 @@ std::optional<Allocation> round_and_repair(const AllocationProblem& p, const std
     }
     a.at(i, k_count) = 1.0 - sum;
   }
-  const auto exact = exact_problem(p);
   std::vector<Q> column(n);
   for (std::size_t k = 0; k < k_count; ++k) {
     for (std::size_t i = 0; i < n; ++i) column[i] = Q(a.at(i, k));
@@ -183,9 +193,10 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   AllocationResult r;
   r.mode = options.mode;
-  r.infeasibility = single_task_reachability(p);
+  const detail::ExactProblem exact = detail::exact_problem(p);  // parsed once per solve
+  r.infeasibility = reachability(p, exact);
   const auto finish = [&]() -> AllocationResult {
-    if (r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible) fill_report(p, r);
+    if (r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible) fill_report(p, exact, r);
     if (r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible) {
       if (r.upper_bound) r.gap = std::max(0.0, (*r.upper_bound - r.objective) / std::max(1.0, std::fabs(*r.upper_bound)));
     }
@@ -259,27 +270,43 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
       } else if (warm == nullptr) {
         starts.push_back({nullptr, 0.1});
       }
+      // Every start's local optimum, ranked by its float objective; only the best is rounded and
+      // repaired exactly (the rest only if that fails), since the exact work dominates a small solve.
+      // A start whose point cannot be repaired is retried with a larger safety margin.
       std::optional<Allocation> found;
-      for (const Start& start : starts) {
-        for (double margin : {options.safety_margin, 1e3 * options.safety_margin + 1e-9}) {
+      for (double margin : {options.safety_margin, 1e3 * options.safety_margin + 1e-9}) {
+        struct Candidate {
+          detail::LocalOutcome local;
+          bool warm;
+          double objective;
+        };
+        std::vector<Candidate> candidates;
+        for (const Start& start : starts) {
           auto local = local_solve(log_rhs(p, margin), start.point, start.mu_init);
-          auto point = local.x.size() == n * cols ? detail::round_and_repair(p, local.x) : std::nullopt;
+          if (local.x.size() != n * cols) continue;
+          const double objective = objective_value(p, from_x(p, local.x));
+          candidates.push_back({std::move(local), start.point != nullptr, objective});
+        }
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.objective > b.objective; });
+        for (const Candidate& c : candidates) {
+          auto point = detail::round_and_repair(p, exact, c.local.x);
           if (!point) continue;
-          if (!found || objective_value(p, *point) > objective_value(p, *found)) {
-            found = std::move(point);
-            r.status = SolveStatus::Feasible;
-            r.message = local.status + " (" + std::to_string(local.iterations) + " iterations" +
-                        (start.point != nullptr ? ", warm start" : "") + "), rounded and verified exactly";
-          }
+          found = std::move(point);
+          r.status = SolveStatus::Feasible;
+          r.message = c.local.status + " (" + std::to_string(c.local.iterations) + " iterations" +
+                      (c.warm ? ", warm start" : "") + "; best of " + std::to_string(candidates.size()) +
+                      " start(s)), rounded and verified exactly";
           break;
         }
+        if (found) break;
       }
       if (!found) {
         found = feasibility_search(std::max(0.1, options.time_limit - elapsed()));
         if (found) {
           // Polish from the feasible point.
           auto local = local_solve(log_rhs(p, options.safety_margin), &found->p, 0.1);
-          auto polished = local.x.size() == n * cols ? detail::round_and_repair(p, local.x) : std::nullopt;
+          auto polished = local.x.size() == n * cols ? detail::round_and_repair(p, exact, local.x) : std::nullopt;
           if (polished && objective_value(p, *polished) >= objective_value(p, *found)) found = polished;
           r.status = SolveStatus::Feasible;
           r.message = "the local solver found no feasible point; branch and bound did, then it was polished";
@@ -290,7 +317,7 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
       }
       if (found && warm != nullptr) {
         // A warm start never returns below its own (repaired, feasible) start point.
-        auto start = detail::round_and_repair(p, *warm);
+        auto start = detail::round_and_repair(p, exact, *warm);
         if (start && objective_value(p, *start) > objective_value(p, *found)) found = start;
       }
       if (found) r.allocation = *found;
@@ -323,7 +350,7 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
             if (a.at(i, k) == 1.0) one = k;
           for (std::size_t k = 0; k < cols; ++k) a.at(i, k) = k == one ? 1.0 : 0.0;
         }
-        const auto check = check_allocation_exact(p, a);
+        const auto check = check_exact(p, exact, a);
         if (check.rows_ok && check.constraints_ok) {
           r.allocation = std::move(a);
           const bool proven = m.status == detail::MilpOutcome::Status::Optimal;
