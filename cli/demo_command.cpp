@@ -1,6 +1,6 @@
 // twtlkit demo — the paper's Case 1 (and Case 2) on the default scenario compiled into the binary
 // (specs/paper-case1.yaml, embedded at configure time), so it works from any directory. The default
-// is shortened to finish in about a minute on two cores; --full runs the paper's 2000 episodes × 20
+// is shortened (2000 episodes x 4 iterations, Case 2 at 500 episodes; ≈ 20 s on two cores); --full runs the paper's 2000 episodes × 20
 // iterations and Case 2 with 2000 episodes per point. Prints the summary table and where the CSV
 // files and SVG figures are.
 #include <filesystem>

@@ -79,12 +79,11 @@ struct SimulateRequest {
   bool demo_table = false;          ///< print the demo's summary table (task, threshold, rates)
 };
 
-/// The demo's shortened default. Every episode is one Ipopt solve and solves are serialized (MUMPS is
-/// not thread-safe), so the solve time bounds the length: 2 × 2 × 150 Case 1 episodes and 6 × 10
-/// Case 2 episodes.
-inline constexpr std::uint64_t kDemoEpisodes = 150;
-inline constexpr std::uint64_t kDemoIterations = 2;
-inline constexpr std::uint64_t kDemoCaseTwoEpisodes = 10;
+/// The demo's shortened default: a fifth of Case 1 (2000 episodes × 4 iterations per bound kind)
+/// and Case 2 with 500 episodes per point. Measured ≈ 7 s + 9 s on two cores; --full is ≈ 40 s + 35 s.
+inline constexpr std::uint64_t kDemoEpisodes = 2000;
+inline constexpr std::uint64_t kDemoIterations = 4;
+inline constexpr std::uint64_t kDemoCaseTwoEpisodes = 500;
 
 /// Runs Case 1 (and optionally Case 2) as requested, writes CSV/SVG/summary into out_dir, prints the
 /// result on `out` and progress (only when stderr is a terminal) and errors on `err`. Returns the
