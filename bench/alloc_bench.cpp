@@ -5,6 +5,7 @@
 //    V and L from alloc::case2_instance(copies, seed 2026) (documented in alloc/generate.hpp);
 //  * nearly-infeasible: the same with thresholds at 97 % / 99.5 % of each task's all-robot reach;
 //  * scaling: random_instance N = 100…1000, K = 4/10/20, L ∈ [0.3, 0.9], thresholds ∈ [0.5, 0.9].
+//  * Case2Solver: the stochastic mode with the own interior-point solver vs Ipopt.
 // Counters: objective, gap (global/deterministic), status (0 optimal, 1 feasible, 2 infeasible,
 // 3 unknown), cert_ms and audit_ms (writing and exactly auditing the certificate, measured once).
 #include <benchmark/benchmark.h>
@@ -57,6 +58,17 @@ void BM_Case2(benchmark::State& state) {
 }
 BENCHMARK(BM_Case2)->ArgsProduct({{0, 1, 2}, {1, 2, 3, 4, 5, 6}})->ArgNames({"mode", "copies"})
     ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Stochastic mode with each local solver (0 = own interior point, the default; 1 = Ipopt).
+void BM_Case2Solver(benchmark::State& state) {
+  const auto p = case2_instance(static_cast<std::size_t>(state.range(1)), kSeed);
+  SolveOptions o;
+  o.local_solver = state.range(0) == 0 ? LocalSolver::InteriorPoint : LocalSolver::Ipopt;
+  AllocationResult r;
+  for (auto _ : state) r = solve_allocation(p, o);
+  report(state, p, r);
+}
+BENCHMARK(BM_Case2Solver)->ArgsProduct({{0, 1}, {1, 6}})->ArgNames({"solver", "copies"})->Unit(benchmark::kMillisecond);
 
 // Warm start along a sequence of nearby problems (L perturbed by ≤ 0.002 per episode), as the
 // coordinator of Alg. 3 sees them; timed per solve, warm from the previous episode's answer.
