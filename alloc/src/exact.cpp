@@ -16,8 +16,9 @@ using Z = FT::Numerator_type;
 constexpr std::size_t kMaxTextLength = 2048;
 constexpr long kMaxExponent = 2000;
 
-Q pow10(long k) {
-  Q result(1), base(10);
+// Integer arithmetic (no gcd per step, unlike rationals): parsing was ~13 % of a simulation run.
+Z pow10(long k) {
+  Z result(1), base(10);
   while (k > 0) {
     if (k & 1) result *= base;
     base *= base;
@@ -27,8 +28,8 @@ Q pow10(long k) {
 }
 
 // Integer of a digit run, 9 digits at a time.
-Q digits_value(std::string_view digits) {
-  Q value(0);
+Z digits_value(std::string_view digits) {
+  Z value(0);
   for (std::size_t i = 0; i < digits.size(); i += 9) {
     const std::size_t take = std::min<std::size_t>(9, digits.size() - i);
     long chunk = 0, scale = 1;
@@ -36,10 +37,12 @@ Q digits_value(std::string_view digits) {
       chunk = chunk * 10 + (digits[i + j] - '0');
       scale *= 10;
     }
-    value = value * Q(scale) + Q(chunk);
+    value = value * Z(scale) + Z(chunk);
   }
   return value;
 }
+
+Q ratio(const Z& num, const Z& den) { return FT::Compose()(num, den); }
 
 bool all_digits(std::string_view s) {
   if (s.empty()) return false;
@@ -67,9 +70,9 @@ std::optional<Q> parse_q(std::string_view text) {
   if (const auto slash = body.find('/'); slash != std::string_view::npos) {
     const auto num = body.substr(0, slash), den = body.substr(slash + 1);
     if (!all_digits(num) || !all_digits(den)) return std::nullopt;
-    const Q d = digits_value(den);
-    if (d == 0) return std::nullopt;
-    Q r = digits_value(num) / d;
+    const Z d = digits_value(den);
+    if (d == Z(0)) return std::nullopt;
+    Q r = ratio(digits_value(num), d);
     return negative ? Q(-r) : r;
   }
   std::size_t i = 0;
@@ -104,8 +107,8 @@ std::optional<Q> parse_q(std::string_view text) {
   }
   if (i != body.size()) return std::nullopt;
   const long scale = exponent - static_cast<long>(frac_digits);
-  Q r = digits_value(digits);
-  r = scale >= 0 ? Q(r * pow10(scale)) : Q(r / pow10(-scale));
+  const Z mantissa = digits_value(digits);
+  Q r = scale >= 0 ? Q(mantissa * pow10(scale)) : ratio(mantissa, pow10(-scale));
   return negative ? Q(-r) : r;
 }
 
