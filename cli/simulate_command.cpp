@@ -1,8 +1,13 @@
 // twtlkit simulate SCENARIO — the bi-level loop (paper Alg. 2 + Alg. 3) as in §5 Case 1: E episodes
 // × M iterations with static and/or adaptive lower bounds; prints per task the satisfaction rate
 // (mean ± std over iterations) against P_k and the reward per episode; with --out writes CSV files,
-// SVG figures (Fig. 4a/4b, Fig. 5a; Fig. 5b with Case 2) and a text summary.
+// SVG figures (Fig. 4a/4b, Fig. 5a; Fig. 5b with Case 2) and a text summary. With --certificates
+// every=K also OUT/certificates/: static-bounds.json, the bound certificate of every static bound
+// the run can use (every robot × task × start cell, as `twtlkit bound --from all --policy pi-eps`),
+// and the allocation certificate of every K-th episode, whose static lower bounds cite it, so
+// `twtlkit audit` checks every lower bound of an episode (adaptive ones from their counts).
 // Exit: 0 ok, 1 bad scenario / infeasible allocation, 2 bad usage or existing output files.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,10 +16,8 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.hpp"
 #include "io.hpp"
@@ -22,10 +25,15 @@
 #include "twtlkit/alloc/case_study.hpp"
 #include "twtlkit/alloc/certificate.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
+#include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::cli {
 
 namespace {
+
+/// The run's bound certificate of the static bounds, beside the episode certificates (which cite it
+/// by this path, relative to themselves).
+constexpr const char* kStaticBoundsFile = "static-bounds.json";
 
 /// Progress on stderr, only on a terminal: episodes done, rate, ETA.
 class Progress {
@@ -273,9 +281,19 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
   o.certificate_every = req.certificates_every;
   std::uint64_t certificates_written = 0;
   std::string certificate_error;
+  alloc::SetupOptions setup_options;
   if (req.certificates_every > 0) {
+    // One bound certificate of the static bounds for the whole run (alloc::build_setup writes it
+    // from the very numbers the loop uses); every episode certificate cites it.
+    setup_options.bound_certificate_source = verify::CertificateSource{
+        "scenario", req.scenario_file, verify::sha256_hex(req.scenario_text)};
     std::error_code ec;
     std::filesystem::create_directories(dir / "certificates", ec);
+    if (ec) {
+      err << "error: " << join(dir, "certificates") << ": cannot create directory: " << ec.message()
+          << "\n";
+      return 2;
+    }
     o.on_certificate = [&](alloc::BoundKind kind, std::uint64_t it, std::uint64_t e,
                            const alloc::AllocationDecision& d) {
       const std::string path =
@@ -293,7 +311,16 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
   alloc::CaseOneResult result;
   std::vector<alloc::CaseTwoPoint> case_two;
   try {
-    setup = alloc::build_setup(scenario);
+    setup = alloc::build_setup(scenario, setup_options);
+    if (req.certificates_every > 0) {
+      std::string error;
+      if (!write_text(join(dir / "certificates", kStaticBoundsFile), setup.bound_certificate,
+                      req.force, error)) {
+        err << "error: " << error << "\n";
+        return 2;
+      }
+      o.static_certificate = {kStaticBoundsFile, verify::sha256_hex(setup.bound_certificate)};
+    }
     result = alloc::run_case_one(setup, o, alloc::stochastic_solver(), alloc::stochastic_replanner());
     if (req.case_two) {
       alloc::CaseTwoOptions c2;
@@ -394,7 +421,8 @@ void register_simulate(CLI::App& app, Context& context) {
       ->capture_default_str();
   cmd->add_option("--out", req->out_dir, "directory for CSV, SVG figures and summary.txt");
   cmd->add_option("--certificates", *certificates,
-                  "every=K: write the allocation of every K-th episode to OUT/certificates/");
+                  "every=K: write the allocation certificate of every K-th episode and the bound "
+                  "certificate of the static bounds (static-bounds.json) to OUT/certificates/");
   cmd->add_flag("--case2", req->case_two, "also run Case 2 (robots duplicated x1..x6)");
   cmd->add_option("--case2-episodes", req->case_two_episodes, "episodes per Case 2 point (1 to 10^6)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000}))

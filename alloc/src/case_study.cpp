@@ -75,6 +75,7 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
       // their comparison sharper without affecting either one's distribution.
       so.iteration = iteration;
       so.certificate_every = options.certificate_every;
+      so.static_certificate = options.static_certificate;
       CertificateSink sink;
       if (options.on_certificate)
         sink = [&, kind, iteration](std::uint64_t e, const AllocationDecision& d) {

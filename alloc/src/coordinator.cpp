@@ -56,8 +56,10 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
       make_problem("episode", task_names_, thresholds_, std::move(names), value, lower);
   // Provenance of every bound, so a certificate of this problem can be audited (issue 4).
   problem.provenance.reserve(stats.size() * k_count);
+  const StaticBoundReference& cert = options_.static_certificate;
   for (const RobotStats& s : stats)
-    for (const TaskStats& t : s.tasks) {
+    for (std::size_t k = 0; k < k_count; ++k) {
+      const TaskStats& t = s.tasks[k];
       if (bounds == BoundKind::Adaptive && t.from_data) {
         AdaptiveProvenance a;
         a.n = t.n;
@@ -66,8 +68,18 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
         a.z = verify::exact_decimal(options_.confidence.z);
         a.alpha = verify::exact_decimal(options_.confidence.alpha);
         problem.provenance.emplace_back(std::move(a));
-      } else {
+      } else if (cert.certificate.empty()) {
         problem.provenance.emplace_back(StaticProvenance{});
+      } else {
+        // Without the claim's initial state the audit would compare with the entry's smallest
+        // claim, which a correct bound need not meet: refuse instead of writing a wrong reference.
+        if (t.static_initial.empty())
+          throw std::invalid_argument(
+              "Coordinator: robot " + robot_names_[s.robot] + ", task " + task_names_[k] +
+              ": static bound without its certificate claim's initial state");
+        problem.provenance.emplace_back(StaticProvenance{cert.certificate, cert.sha256,
+                                                         robot_names_[s.robot], task_names_[k],
+                                                         t.static_initial});
       }
     }
   return problem;

@@ -57,7 +57,8 @@ RobotAgent::RobotAgent(std::uint32_t robot, std::shared_ptr<const RobotModel> mo
   for (std::size_t k = 0; k < k_count; ++k) {
     const TaskModel& t = model_->tasks[k];
     if (t.static_bound.size() != m.num_states() || t.product.num_mdp_states() != m.num_states() ||
-        t.policy.choice.size() != t.product.num_states())
+        t.policy.choice.size() != t.product.num_states() ||
+        (!t.static_initial.empty() && t.static_initial.size() != m.num_states()))
       throw std::invalid_argument("RobotAgent " + std::to_string(robot) + ": task " +
                                   std::to_string(k) +
                                   " has a product, policy or static bounds of the wrong size");
@@ -81,6 +82,7 @@ RobotStats RobotAgent::stats() const {
     ts.confidence_bound = confidence_[k][state_.index()];
     ts.from_data = ts.n >= options_.confidence.switch_after;
     ts.adaptive_bound = ts.from_data ? ts.confidence_bound : ts.static_bound;  // line 37
+    if (!t.static_initial.empty()) ts.static_initial = t.static_initial[state_.index()];
   }
   out.unassigned_value = q_.max_q(state_.index());  // line 38
   return out;

@@ -2,14 +2,15 @@
 #include "twtlkit/alloc/simulation.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 
 #include "static_bounds.hpp"
 #include "twtlkit/automata/construct.hpp"
+#include "twtlkit/logic/print.hpp"
 #include "twtlkit/mdp/distance.hpp"
 #include "twtlkit/mdp/grid_model.hpp"
 #include "twtlkit/mdp/pi_eps.hpp"
@@ -22,8 +23,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-SimulationSetup build_setup(const mdp::Scenario& scenario) {
+SimulationSetup build_setup(const mdp::Scenario& scenario, const SetupOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const bool certify = options.bound_certificate_source.has_value();
   SimulationSetup setup;
   setup.scenario_name = scenario.name;
   setup.episode_length = scenario.episode_length;
@@ -38,21 +40,27 @@ SimulationSetup build_setup(const mdp::Scenario& scenario) {
   for (const mdp::Task& t : scenario.tasks) dfas.push_back(automata::to_dfa(*t.formula));
 
   std::map<std::size_t, std::shared_ptr<const RobotModel>> by_type;
+  // With a certificate: the static bounds with their interval models, per type and task, kept
+  // until the certificate is written (the certificate's claims are these very numbers).
+  std::map<std::size_t, std::vector<EveryStartBounds>> certified;
   for (const mdp::Robot& r : scenario.robots) {
     auto it = by_type.find(r.type);
     if (it == by_type.end()) {
       auto model = std::make_shared<RobotModel>();
       model->grid = std::make_shared<const mdp::GridModel>(mdp::build_grid_model(scenario, r.type));
       model->episode_length = scenario.episode_length;
+      const mdp::LabeledMdp& m = model->grid->mdp;
       for (std::size_t k = 0; k < dfas.size(); ++k) {
-        TaskModel tm{mdp::build_product(model->grid->mdp, dfas[k]), {}, {}, {}};
-        tm.policy = mdp::pi_eps_policy(tm.product);  // Alg. 1 lines 3–6
-        tm.static_bound = static_bounds_from_every_start(tm.product, model->grid->mdp, tm.policy,
-                                                         scenario.episode_length);
-        tm.bound_provenance = "static: robust reachability within T = " +
-                              std::to_string(scenario.episode_length) +
-                              " under pi^eps, epsilon_i = " +
-                              std::to_string(model->grid->mdp.epsilon_estimate());
+        // Alg. 1 lines 3–6 and Alg. 2 line 6, as `twtlkit bound --from all` computes them.
+        EveryStartBounds b =
+            static_bounds_from_every_start(m, dfas[k], scenario.episode_length, certify);
+        std::vector<double> bound = bound_per_state(b);
+        std::vector<std::string> initial = claim_initial_per_state(b, m);
+        TaskModel tm{
+            std::move(b.product), std::move(b.policy), std::move(bound), std::move(initial),
+            "static: robust reachability within T = " + std::to_string(scenario.episode_length) +
+                " under pi^eps, epsilon_i = " + b.bound.epsilon.text};
+        if (certify) certified[r.type].push_back(std::move(b));  // its bound (with the model) stays
         model->tasks.push_back(std::move(tm));
       }
       it = by_type.emplace(r.type, std::move(model)).first;
@@ -64,6 +72,40 @@ SimulationSetup build_setup(const mdp::Scenario& scenario) {
       throw std::invalid_argument("robot " + r.id + ": start cell " + mdp::to_string(r.start) +
                                   " is not a state of its grid model");
     setup.starts.push_back(s);
+  }
+  if (certify) {
+    // As `twtlkit bound` orders them: per robot, per task; the first robot of a type carries the
+    // model, later robots of that type refer to it.
+    std::vector<verify::BoundEntry> entries;
+    std::map<std::pair<std::size_t, std::size_t>, std::size_t> first_entry;  // (type, task) → entry
+    for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+      const mdp::Robot& r = scenario.robots[i];
+      for (std::size_t k = 0; k < scenario.tasks.size(); ++k) {
+        const auto key = std::make_pair(r.type, k);
+        const auto ref = first_entry.find(key);
+        std::optional<std::size_t> model_ref;
+        if (ref != first_entry.end())
+          model_ref = ref->second;
+        else
+          first_entry.emplace(key, entries.size());
+        verify::BoundEntry e = static_bound_entry(
+            certified.at(r.type)[k], *setup.models[i]->grid, r.id, scenario.tasks[k].name,
+            logic::to_string(*scenario.tasks[k].formula), model_ref);
+        // The claim names are those the robots report (TaskModel::static_initial): check, so a
+        // naming change in verify cannot silently break every reference.
+        const TaskModel& tm = setup.models[i]->tasks[k];
+        const verify::StaticBound& bound = certified.at(r.type)[k].bound;
+        for (std::size_t c = 0; c < e.claims.size(); ++c)
+          if (e.model->state_name(e.claims[c].initial) !=
+              tm.static_initial.at(bound.starts[c].start.index()))
+            throw std::logic_error("build_setup: claim " + e.claims[c].start + " of robot " + r.id +
+                                   ", task " + e.task +
+                                   " is named differently in the interval model");
+        entries.push_back(std::move(e));
+      }
+    }
+    setup.bound_certificate =
+        verify::write_bound_certificate(*options.bound_certificate_source, entries);
   }
   setup.setup_seconds = seconds_since(t0);
   return setup;
@@ -172,6 +214,7 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
   copts.bounds = options.bounds;
   copts.warm_start = options.warm_start;
   copts.confidence = options.agent.confidence;
+  copts.static_certificate = options.static_certificate;
   Coordinator coordinator(setup.task_names, setup.thresholds, setup.robot_names, copts, solver);
 
   std::vector<RobotAgent> agents;

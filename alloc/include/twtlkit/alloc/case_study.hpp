@@ -32,6 +32,9 @@ struct CaseOneOptions {
   std::uint64_t early_episodes = 100;  ///< Fig. 4b's "first 100 episodes"
   std::uint64_t share_windows = 20;    ///< assignment shares are reported per window of episodes
   std::uint64_t certificate_every = 0; ///< 0: no certificates
+  /// The run's bound certificate, cited by the static bounds
+  /// (SimulationOptions::static_certificate).
+  StaticBoundReference static_certificate;
   /// Receives (bounds, iteration, episode, decision) for certificates; called from worker threads
   /// (serialized).
   std::function<void(BoundKind, std::uint64_t, std::uint64_t, const AllocationDecision&)>

@@ -2,12 +2,17 @@
 // The high-level coordinator of the bi-level loop: paper Alg. 3 (§4.3).
 //
 // Before each episode the coordinator receives every live robot's RobotStats (robot_agent.hpp),
-// builds problem (3) with the lower bounds substituted (constraint (4), Proposition 4.1), and solves
-// it with the ADAPTIVE bounds (line 4), warm-started from the previous episode's allocation; if that
-// is infeasible it solves with the STATIC bounds (lines 5–6; Assumption 2 says this is feasible), and
-// if that is infeasible too it stops with CoordinatorError naming the tasks. With
+// builds problem (3) with the lower bounds substituted (constraint (4), Proposition 4.1), and
+// solves it with the ADAPTIVE bounds (line 4), warm-started from the previous episode's allocation;
+// if that is infeasible it solves with the STATIC bounds (lines 5–6; Assumption 2 says this is
+// feasible), and if that is infeasible too it stops with CoordinatorError naming the tasks. With
 // BoundKind::Static it solves with the static bounds only ("skipping line 4", §5 Case 1).
 // The answer is one Assignment per robot (a distribution over the K tasks and the virtual task).
+// Every lower bound of the problem carries its provenance for the allocation certificate: the
+// counts and confidence parameters of an adaptive bound (re-checked exactly by the audit), or, for
+// a static bound, a reference to the run's bound certificate and the claim it is taken from (robot,
+// task and the claim's initial state, which the robot reports in its stats — the coordinator never
+// looks into a robot's model).
 //
 // The solver is injected (AllocationSolver): normally alloc's stochastic Ipopt mode (simulation.hpp
 // binds it), in tests anything — which is how the fallback path is tested without contrived data.
@@ -47,10 +52,21 @@ class CoordinatorError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The bound certificate that certifies the static lower bounds of a run (written once per run,
+/// see simulation.hpp), as an allocation certificate cites it. Empty certificate: not certified.
+struct StaticBoundReference {
+  std::string certificate;  ///< relative to the allocation certificates: "static-bounds.json"
+  std::string sha256;       ///< hex SHA-256 of that file's bytes
+};
+
 struct CoordinatorOptions {
   BoundKind bounds = BoundKind::Adaptive;
   bool warm_start = true;  ///< pass the previous allocation to the solver
   ConfidenceOptions confidence;  ///< recorded in the adaptive provenance of the problem
+  /// When set, every static L[i][k] of a problem cites it: StaticProvenance{certificate, sha256,
+  /// robot name, task name, TaskStats::static_initial} (robot and task names are those of the
+  /// coordinator, which are the scenario's and so the bound certificate's).
+  StaticBoundReference static_certificate;
 };
 
 /// The result of one allocation round (Alg. 3 lines 2–6).

@@ -69,6 +69,10 @@ struct TaskModel {
   mdp::ProductMdp product;
   mdp::Policy policy;                ///< π^ε on `product`
   std::vector<double> static_bound;  ///< per MdpState s: bound from product.initial_state(s)
+  /// Per MdpState s: the name of product.initial_state(s) in the static bound's interval model,
+  /// i.e. the "initial" of s's claim in the bound certificate of the run (simulation.hpp); empty
+  /// vector: not recorded.
+  std::vector<std::string> static_initial;
   std::string bound_provenance;      ///< e.g. content hash / description of the bound computation
 };
 
@@ -91,6 +95,9 @@ struct TaskStats {
   std::uint64_t n = 0;            ///< episodes that started at p following π^ε_k
   std::uint64_t n_success = 0;    ///< … and satisfied φ_k
   bool from_data = false;         ///< adaptive_bound is the confidence bound (n ≥ N)
+  /// Where static_bound is certified: the initial state of the bound certificate's claim for the
+  /// robot's current cell (TaskModel::static_initial); empty when not recorded.
+  std::string static_initial;
 };
 
 /// Robot → coordinator before an episode.

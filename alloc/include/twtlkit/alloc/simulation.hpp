@@ -2,12 +2,22 @@
 // One run of the bi-level loop (paper Alg. 3 around Alg. 2) on a scenario: E episodes of
 //   stats() from every live robot → Coordinator::allocate → each robot samples its task →
 //   (robot failures: re-planning among the uncommitted robots, Remark 3) → each robot runs its
-//   episode in the true dynamics → a task counts as satisfied when at least one robot assigned to it
-//   satisfied its formula (§2.3).
+//   episode in the true dynamics → a task counts as satisfied when at least one robot assigned to
+//   it satisfied its formula (§2.3).
 //
 // Setup (Alg. 1 + Alg. 2 line 6) is done once per scenario and shared by all runs: per robot TYPE
 // the grid model, per task the normal DFA, the product MDP, π^ε and the static lower bounds from
 // every start cell (verify); robots of one type share that model.
+//
+// Certified static bounds: with SetupOptions::bound_certificate_source, build_setup also writes the
+// bound certificate of those static bounds (SimulationSetup::bound_certificate) in the format of
+// `twtlkit bound SCENARIO --from all --policy pi-eps --cert FILE` — one pi-eps entry per robot and
+// task (robots of one type share one model by "model_ref"), one claim per start cell, each claim
+// exactly the double the loop uses (the same StaticBound, not a recomputation), the scenario's
+// SHA-256 and path as its source so the audit can re-derive the models. Every cell is a start
+// because episodes chain (Alg. 2 line 27): a robot starts an episode wherever the last one ended.
+// With SimulationOptions::static_certificate naming that file, every static L[i][k] of the
+// episode problems cites it (coordinator.hpp), so `twtlkit audit` checks static bounds too.
 //
 // Reproducibility: robot i of iteration m draws from make_stream(seed, m, i) only, and the solver
 // is deterministic, so a run's numbers do not depend on threads (case_study.hpp runs iterations in
@@ -24,6 +34,7 @@
 #include "twtlkit/alloc/robot_agent.hpp"
 #include "twtlkit/alloc/solve.hpp"
 #include "twtlkit/mdp/scenario.hpp"
+#include "twtlkit/verify/certificate.hpp"
 
 namespace twtlkit::alloc {
 
@@ -38,11 +49,23 @@ struct SimulationSetup {
   std::vector<mdp::Failure> failures;
   std::uint64_t episode_length = 0;
   double setup_seconds = 0.0;  ///< time to build DFAs, products, policies and static bounds
+  /// With SetupOptions::bound_certificate_source: the bound certificate (JSON text) of the static
+  /// bounds of every robot × task × start cell; empty otherwise.
+  std::string bound_certificate;
 };
 
-/// Builds the setup of a validated scenario: O(types · tasks · product size · T).
-/// Throws std::invalid_argument when a robot's start is not a state of its model.
-[[nodiscard]] SimulationSetup build_setup(const mdp::Scenario& scenario);
+struct SetupOptions {
+  /// When set, build_setup also writes SimulationSetup::bound_certificate with this source
+  /// (kind "scenario", the scenario file as given, the SHA-256 of its bytes).
+  std::optional<verify::CertificateSource> bound_certificate_source;
+};
+
+/// Builds the setup of a validated scenario: O(types · tasks · product size · T); with a bound
+/// certificate also O(interval model size) memory during the call and the certificate text, whose
+/// size is O(robots · tasks · cells) for the claims plus O(types · tasks · product transitions)
+/// for the models. Throws std::invalid_argument when a robot's start is not a state of its model.
+[[nodiscard]] SimulationSetup build_setup(const mdp::Scenario& scenario,
+                                          const SetupOptions& options = {});
 
 /// The scenario with its robots duplicated `factor` times (ids suffixed "#2", "#3", …; failures
 /// kept for the originals only) — Case 2 of §5.
@@ -57,6 +80,9 @@ struct SimulationOptions {
   bool warm_start = true;
   /// Every k-th episode (k > 0) the allocation certificate is passed to `on_certificate`.
   std::uint64_t certificate_every = 0;
+  /// The written SimulationSetup::bound_certificate, cited by every static lower bound (empty: the
+  /// static provenance stays without a certificate). Needs a setup built with a certificate.
+  StaticBoundReference static_certificate;
 };
 
 /// Per episode, what the case studies report.
