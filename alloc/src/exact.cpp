@@ -2,9 +2,11 @@
 #include "exact.hpp"
 
 #include <CGAL/Fraction_traits.h>
+#include <CGAL/Interval_nt.h>
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace twtlkit::alloc::detail {
@@ -163,6 +165,31 @@ Q exact_task_margin(const std::vector<Q>& l_column, const std::vector<Q>& p_colu
   };
   const Z num = tree(nums), den = tree(dens);
   return Q(1) - Q(num) / Q(den) - threshold;
+}
+
+MarginFilter filter_task_margin(const AllocationProblem& problem, std::size_t k, const std::vector<double>& column) {
+  using I = CGAL::Interval_nt<true>;  // protected: every operation rounds outward by itself
+  constexpr double kSlack = 8 * std::numeric_limits<double>::epsilon();
+  // validate() guarantees |exact − double| ≤ 4ε·max(1, |d|) plus the rounding of d; widen by 8ε.
+  const auto enclose = [&](double v) {
+    const double w = kSlack * std::max(1.0, std::fabs(v));
+    return I(v) + I(-w, w);
+  };
+  I product(1.0);
+  for (std::size_t i = 0; i < problem.num_robots(); ++i) {
+    const double p = column[i];
+    if (p == 0.0) continue;
+    product *= I(1.0) - I(p) * enclose(problem.l(i, k));
+  }
+  const I margin = I(1.0) - product - enclose(problem.tasks[k].threshold.value);
+  MarginFilter f;
+  if (margin.inf() >= 0) {
+    f.sign = MarginFilter::Sign::NonNegative;
+    f.lower = margin.inf();
+  } else if (margin.sup() < 0) {
+    f.sign = MarginFilter::Sign::Negative;
+  }
+  return f;
 }
 
 ExactProblem exact_problem(const AllocationProblem& problem) {

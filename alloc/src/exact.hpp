@@ -42,8 +42,33 @@ struct ExactProblem {
 /// Exact margins of (4) for every task of `allocation` (task k, column k).
 [[nodiscard]] std::vector<Q> exact_margins(const ExactProblem& exact, const Allocation& allocation);
 
+/// Certified filter for the sign of the (4) margin of task k, in interval arithmetic with outward
+/// rounding (CGAL::Interval_nt). Sound only for a problem that passed validate(): each exact input
+/// is then within 8 ulp-scaled ε of its double, which the enclosure widens by. O(N).
+struct MarginFilter {
+  enum class Sign { NonNegative, Negative, Unknown } sign = Sign::Unknown;
+  double lower = 0.0;  ///< a guaranteed lower bound on the exact margin (meaningful when NonNegative)
+};
+/// `column(i)` is P[i][k] (exact doubles); k indexes the problem's tasks.
+[[nodiscard]] MarginFilter filter_task_margin(const AllocationProblem& problem, std::size_t k,
+                                              const std::vector<double>& column);
+
+/// The exact values of a problem, parsed on first use (most checks are settled by the filter).
+class LazyExactProblem {
+ public:
+  explicit LazyExactProblem(const AllocationProblem& problem) : problem_(problem) {}
+  const ExactProblem& get() {
+    if (!exact_) exact_ = exact_problem(problem_);
+    return *exact_;
+  }
+
+ private:
+  const AllocationProblem& problem_;
+  std::optional<ExactProblem> exact_;
+};
+
 /// round_and_repair (solvers.hpp) with the problem's exact values computed once by the caller.
-[[nodiscard]] std::optional<Allocation> round_and_repair(const AllocationProblem& problem, const ExactProblem& exact,
+[[nodiscard]] std::optional<Allocation> round_and_repair(const AllocationProblem& problem, LazyExactProblem& exact,
                                                          const std::vector<double>& x);
 
 /// True iff every row of `allocation` sums to exactly 1 and every entry is ≥ 0 (in rationals).

@@ -35,15 +35,27 @@ std::vector<double> log_rhs(const AllocationProblem& p, double margin) {
   return rhs;
 }
 
-ExactCheck check_exact(const AllocationProblem& p, const detail::ExactProblem& exact, const Allocation& a) {
+// (4) per task: the interval filter settles almost every check; exact rationals decide the rest.
+ExactCheck check_exact(const AllocationProblem& p, detail::LazyExactProblem& exact, const Allocation& a) {
   ExactCheck c;
   if (a.robots != p.num_robots() || a.columns != p.num_tasks() + 1 || a.p.size() != a.robots * a.columns) return c;
   c.rows_ok = detail::exact_rows_ok(a);
-  const auto margins = detail::exact_margins(exact, a);
   c.constraints_ok = true;
-  for (std::size_t k = 0; k < margins.size(); ++k) {
-    c.margin.push_back(round_down(margins[k]));
-    if (margins[k] < 0) {
+  std::vector<double> column(a.robots);
+  for (std::size_t k = 0; k < p.num_tasks(); ++k) {
+    for (std::size_t i = 0; i < a.robots; ++i) column[i] = a.at(i, k);
+    const auto filter = detail::filter_task_margin(p, k, column);
+    bool violated = false;
+    if (filter.sign == detail::MarginFilter::Sign::NonNegative) {
+      c.margin.push_back(filter.lower);
+    } else {
+      std::vector<Q> q_column(a.robots);
+      for (std::size_t i = 0; i < a.robots; ++i) q_column[i] = Q(column[i]);
+      const Q margin = detail::exact_task_margin(exact.get().l[k], q_column, exact.get().threshold[k]);
+      c.margin.push_back(round_down(margin));
+      violated = margin < 0;
+    }
+    if (violated) {
       c.constraints_ok = false;
       if (!c.first_violated) c.first_violated = TaskId(static_cast<std::uint32_t>(k));
     }
@@ -51,21 +63,24 @@ ExactCheck check_exact(const AllocationProblem& p, const detail::ExactProblem& e
   return c;
 }
 
-InfeasibilityReport reachability(const AllocationProblem& p, const detail::ExactProblem& exact) {
+InfeasibilityReport reachability(const AllocationProblem& p, detail::LazyExactProblem& exact) {
   InfeasibilityReport r;
   const std::size_t n = p.num_robots();
-  const std::vector<Q> ones(n, Q(1));
+  const std::vector<double> ones(n, 1.0);
   for (std::size_t k = 0; k < p.num_tasks(); ++k) {
     double log_prod = 0.0;
     for (std::size_t i = 0; i < n; ++i) log_prod += p.l(i, k) >= 1 ? -INFINITY : std::log1p(-p.l(i, k));
     r.max_probability.push_back(-std::expm1(log_prod));
-    if (detail::exact_task_margin(exact.l[k], ones, exact.threshold[k]) < 0)
+    const auto filter = detail::filter_task_margin(p, k, ones);
+    if (filter.sign == detail::MarginFilter::Sign::NonNegative) continue;
+    if (filter.sign == detail::MarginFilter::Sign::Negative ||
+        detail::exact_task_margin(exact.get().l[k], std::vector<Q>(n, Q(1)), exact.get().threshold[k]) < 0)
       r.unreachable.push_back(TaskId(static_cast<std::uint32_t>(k)));
   }
   return r;
 }
 
-void fill_report(const AllocationProblem& p, const detail::ExactProblem& exact, AllocationResult& r) {
+void fill_report(const AllocationProblem& p, detail::LazyExactProblem& exact, AllocationResult& r) {
   const std::size_t n = p.num_robots(), k_count = p.num_tasks();
   r.objective = objective_value(p, r.allocation);
   r.task_probability.assign(k_count, 0.0);
@@ -127,20 +142,25 @@ double objective_value(const AllocationProblem& p, const Allocation& a) {
 }
 
 ExactCheck check_allocation_exact(const AllocationProblem& p, const Allocation& a) {
-  return check_exact(p, detail::exact_problem(p), a);
+  if (auto e = validate(p)) throw std::invalid_argument(*e);  // the filter relies on it
+  detail::LazyExactProblem exact(p);
+  return check_exact(p, exact, a);
 }
 
 InfeasibilityReport single_task_reachability(const AllocationProblem& p) {
-  return reachability(p, detail::exact_problem(p));
+  if (auto e = validate(p)) throw std::invalid_argument(*e);
+  detail::LazyExactProblem exact(p);
+  return reachability(p, exact);
 }
 
 namespace detail {
 
 std::optional<Allocation> round_and_repair(const AllocationProblem& p, const std::vector<double>& x) {
-  return round_and_repair(p, exact_problem(p), x);
+  LazyExactProblem exact(p);
+  return round_and_repair(p, exact, x);
 }
 
-std::optional<Allocation> round_and_repair(const AllocationProblem& p, const ExactProblem& exact,
+std::optional<Allocation> round_and_repair(const AllocationProblem& p, LazyExactProblem& exact,
                                            const std::vector<double>& x) {
   const std::size_t n = p.num_robots(), k_count = p.num_tasks(), cols = k_count + 1;
   if (x.size() != n * cols) return std::nullopt;
@@ -164,9 +184,12 @@ std::optional<Allocation> round_and_repair(const AllocationProblem& p, const Exa
     a.at(i, k_count) = 1.0 - sum;
   }
   std::vector<Q> column(n);
+  std::vector<double> float_column(n);
   for (std::size_t k = 0; k < k_count; ++k) {
+    for (std::size_t i = 0; i < n; ++i) float_column[i] = a.at(i, k);
+    if (filter_task_margin(p, k, float_column).sign == MarginFilter::Sign::NonNegative) continue;
     for (std::size_t i = 0; i < n; ++i) column[i] = Q(a.at(i, k));
-    Q margin = exact_task_margin(exact.l[k], column, exact.threshold[k]);
+    Q margin = exact_task_margin(exact.get().l[k], column, exact.get().threshold[k]);
     double step = 16.0 / kGrid;
     for (int attempt = 0; margin < 0; ++attempt) {
       if (attempt >= 80) return std::nullopt;
@@ -178,7 +201,7 @@ std::optional<Allocation> round_and_repair(const AllocationProblem& p, const Exa
       a.at(best, k) += delta;
       a.at(best, k_count) -= delta;
       column[best] = Q(a.at(best, k));
-      margin = exact_task_margin(exact.l[k], column, exact.threshold[k]);
+      margin = exact_task_margin(exact.get().l[k], column, exact.get().threshold[k]);
       step *= 2.0;
     }
   }
@@ -193,7 +216,7 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   AllocationResult r;
   r.mode = options.mode;
-  const detail::ExactProblem exact = detail::exact_problem(p);  // parsed once per solve
+  detail::LazyExactProblem exact(p);  // parsed once per solve, and only if a filter is inconclusive
   r.infeasibility = reachability(p, exact);
   const auto finish = [&]() -> AllocationResult {
     if (r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible) fill_report(p, exact, r);

@@ -16,4 +16,5 @@ twtlkit_test(alloc_tests
     alloc_certificate_test.cpp
     alloc_replan_test.cpp
     alloc_local_solver_test.cpp
-  DEPS twtlkit::alloc nlohmann_json::nlohmann_json)
+    alloc_exact_check_test.cpp
+  DEPS twtlkit::alloc nlohmann_json::nlohmann_json CGAL::CGAL)

@@ -15,7 +15,8 @@
 //    incumbents from Ipopt. Reports objective, upper bound and gap.
 //
 // Every reported allocation is EXACTLY feasible: entries are dyadic doubles (grid 2^-40), rows sum to 1
-// in rationals and (4) holds in exact rational arithmetic (CGAL) with the exact input decimals; the
+// in rationals and (4) holds for the exact input decimals — certified by an interval filter with
+// outward rounding, or decided in exact rational arithmetic (CGAL) when the filter cannot; the
 // solvers use a small safety margin and a repair step, and a point that fails the exact check is never
 // reported as feasible. Infeasible instances (Assumption 2 fails) report which tasks cannot be met.
 //
@@ -79,10 +80,11 @@ struct AllocationResult {
   std::optional<double> upper_bound;     ///< proven bound on the optimum (global, deterministic)
   std::optional<double> gap;             ///< (upper − objective) / max(1, |upper|)
   std::vector<double> task_probability;  ///< 1 − Π_i (1 − P·L) per task (float, for display)
-  /// Exact margin 1 − Π(1 − P·L) − P_k per task, rounded DOWN to a double (a guaranteed lower bound;
-  /// ≥ 0 iff (4) holds, since the exact margin's rounding down of a value ≥ 0 is ≥ 0).
+  /// A guaranteed lower bound on the exact margin 1 − Π(1 − P·L) − P_k per task: the lower end of a
+  /// certified interval enclosure when that is ≥ 0, else the exact rational margin rounded DOWN to a
+  /// double. It is ≥ 0 iff (4) holds.
   std::vector<double> task_margin;
-  bool exactly_verified = false;         ///< (3c), (3d) and (4) checked in rationals
+  bool exactly_verified = false;         ///< (3c), (3d) and (4) certified (see ExactCheck)
   InfeasibilityReport infeasibility;
   double solve_seconds = 0.0;
   std::uint64_t nodes = 0;               ///< branch-and-bound nodes (global/deterministic)
@@ -95,11 +97,14 @@ struct AllocationResult {
 /// bounded by options.time_limit.
 [[nodiscard]] AllocationResult solve_allocation(const AllocationProblem& problem, const SolveOptions& options);
 
-/// Result of the exact feasibility check of an allocation (rationals, CGAL).
+/// Result of the exact feasibility check of an allocation. (3c)/(3d) in rationals; (4) per task by an
+/// interval filter (CGAL::Interval_nt, outward rounding, inputs widened by their rounding error),
+/// and in exact rationals (CGAL) whenever the filter cannot decide the sign — so the verdict is
+/// exact either way. Throws std::invalid_argument when validate(problem) fails.
 struct ExactCheck {
   bool rows_ok = false;                  ///< (3c) every row sums to exactly 1 and (3d) entries ≥ 0
   bool constraints_ok = false;           ///< (4) for every task
-  std::vector<double> margin;            ///< exact margin per task, rounded down
+  std::vector<double> margin;            ///< guaranteed lower bound on the exact margin per task
   std::optional<TaskId> first_violated;  ///< first task violating (4)
 };
 [[nodiscard]] ExactCheck check_allocation_exact(const AllocationProblem& problem, const Allocation& allocation);
