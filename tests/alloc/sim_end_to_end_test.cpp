@@ -23,9 +23,8 @@ double margin(std::uint64_t n) { return std::sqrt(std::log(1e6) / (2.0 * static_
 
 TEST(SimEndToEnd, RatesMeetThresholdsUnderBothBoundKinds) {
   CaseOneOptions o;
-  // Kept small for the unit-test time budget (each episode is one Ipopt solve); `twtlkit simulate`
-  // runs the long versions.
-  o.episodes = 100;
+  // n = 4000 pooled episodes per bound kind: δ ≈ 0.042 (an allocation takes ~0.3 ms here).
+  o.episodes = 2000;
   o.iterations = 2;
   o.threads = 2;
   o.seed = 2024;
@@ -45,7 +44,7 @@ TEST(SimEndToEnd, RatesMeetThresholdsUnderBothBoundKinds) {
   const std::string rates = rates_csv(r);
   EXPECT_EQ(std::count(rates.begin(), rates.end(), '\n'), 1 + 2 * 2);
   const std::string rewards = rewards_csv(r);
-  EXPECT_EQ(std::count(rewards.begin(), rewards.end(), '\n'), 1 + 100);
+  EXPECT_EQ(std::count(rewards.begin(), rewards.end(), '\n'), 1 + 2000);
   EXPECT_NE(case_one_summary(r).find("shuttle"), std::string::npos);
   // Shares per window sum to 1 for every robot.
   for (const RunSummary& run : r.runs)
