@@ -49,6 +49,40 @@ std::optional<std::string> read_file(const std::filesystem::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// A referenced bound certificate, audited once per allocation audit.
+struct BoundAudit {
+  std::string path;
+  verify::AuditReport report;
+  std::string source_path;  ///< where its source was found ("" if not found)
+  std::string source_sha;   ///< the found source's SHA-256
+};
+
+// Audits the bound certificate `content` (read from `path`). Its source scenario is looked up as
+// written and then beside the bound certificate (as `twtlkit audit` does), so that its models are
+// re-derived from the scenario when it is at hand.
+BoundAudit audit_bound(const std::string& content, const std::filesystem::path& path) {
+  BoundAudit out;
+  out.path = path.string();
+  verify::AuditOptions options;
+  options.read_source = [&](const verify::CertificateSource& source) -> std::optional<std::string> {
+    if (source.file.empty() || source.file == "-") return std::nullopt;
+    for (const std::filesystem::path& candidate :
+         {std::filesystem::path(source.file),
+          path.parent_path() / std::filesystem::path(source.file).filename()}) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(candidate, ec)) continue;
+      if (auto text = read_file(candidate)) {
+        out.source_path = candidate.string();
+        out.source_sha = verify::sha256_hex(*text);
+        return text;
+      }
+    }
+    return std::nullopt;
+  };
+  out.report = verify::audit_bound_certificate(content, out.path, options);
+  return out;
+}
+
 }  // namespace
 
 AllocationAuditReport audit_allocation_certificate(std::string_view text, const std::string& base_dir,
@@ -181,7 +215,7 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
         detail::to_double(objective) - *upper_claim > 1e-9 * std::max(1.0, std::fabs(*upper_claim)))
       f.push_back("solver.upper_bound " + std::to_string(*upper_claim) + " is below the allocation's objective");
     // Provenance of every lower bound.
-    std::vector<std::pair<std::string, verify::AuditReport>> bound_audits;  // per referenced file
+    std::vector<BoundAudit> bound_audits;  // per referenced file
     for (std::size_t e = 0; e < provenance.size(); ++e) {
       const std::size_t i = e / k_count, k = e % k_count;
       const std::string where = "provenance[" + std::to_string(i) + "][" + std::to_string(k) + "]";
@@ -216,12 +250,21 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
           f.push_back(where + ": bound certificate " + s->certificate + " does not have the stated sha256");
           continue;
         }
-        auto it = std::find_if(bound_audits.begin(), bound_audits.end(), [&](const auto& x) { return x.first == path.string(); });
+        auto it = std::find_if(bound_audits.begin(), bound_audits.end(),
+                               [&](const BoundAudit& x) { return x.path == path.string(); });
         if (it == bound_audits.end()) {
-          bound_audits.emplace_back(path.string(), verify::audit_bound_certificate(*content, path.string()));
+          bound_audits.push_back(audit_bound(*content, path));
           it = std::prev(bound_audits.end());
         }
-        const verify::AuditReport& br = it->second;
+        const verify::AuditReport& br = it->report;
+        // A source at hand that is not the one the bound certificate was computed from makes its
+        // models unverifiable against it (as `twtlkit audit` on the bound certificate says).
+        if (!br.malformed && !it->source_path.empty() && it->source_sha != br.source.sha256) {
+          f.push_back(where + ": bound certificate " + s->certificate + ": its source file " +
+                      it->source_path + " has SHA-256 " + it->source_sha +
+                      ", the bound certificate states " + br.source.sha256);
+          continue;
+        }
         if (br.malformed || !br.valid) {
           f.push_back(where + ": bound certificate " + s->certificate + " does not verify" +
                       (br.findings.empty() ? std::string() : ": " + br.findings.front()));
@@ -244,6 +287,13 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
         }
       }
     }
+    for (const BoundAudit& b : bound_audits)
+      if (!b.report.malformed)
+        report.notes.push_back("bound certificate " + b.path + ": " +
+                               (b.report.model_rederived
+                                    ? "its interval models were re-derived from the source " +
+                                          b.source_path + " and are identical"
+                                    : b.report.model_note));
     report.notes.push_back("checked exactly: (3c), (3d), (4) for " + std::to_string(k_count) + " tasks, ranges, objective; " +
                            std::to_string(report.adaptive_checked) + " adaptive and " +
                            std::to_string(report.static_checked) + " static provenances");

@@ -17,6 +17,7 @@
 
 #include "sim_test_util.hpp"
 #include "twtlkit/alloc/certificate.hpp"
+#include "twtlkit/mdp/scenario_yaml.hpp"
 #include "twtlkit/verify/certificate.hpp"
 #include "twtlkit/verify/exact_number.hpp"
 #include "twtlkit/verify/sha256.hpp"
@@ -128,9 +129,9 @@ TEST(SimCertificate, WithoutACertificateTheNumbersAreTheSame) {
 
 /// A seeded run with a certificate every episode into `dir` (static-bounds.json beside them);
 /// returns the episode certificate files.
-std::vector<std::filesystem::path> run_with_certificates(const std::filesystem::path& dir,
-                                                         BoundKind kind, std::uint64_t episodes) {
-  const SimulationSetup& setup = certified().setup;
+std::vector<std::filesystem::path> run_with_certificates(
+    const std::filesystem::path& dir, BoundKind kind, std::uint64_t episodes,
+    const SimulationSetup& setup = certified().setup) {
   std::filesystem::create_directories(dir);
   write_file(dir / "static-bounds.json", setup.bound_certificate);
   SimulationOptions o;
@@ -177,6 +178,12 @@ bool has_not_checkable_note(const AllocationAuditReport& r) {
   return false;
 }
 
+bool has_note(const AllocationAuditReport& r, const std::string& what) {
+  for (const std::string& n : r.notes)
+    if (n.find(what) != std::string::npos) return true;
+  return false;
+}
+
 std::string first_finding(const AllocationAuditReport& r) {
   if (!r.diagnostics.empty()) return r.diagnostics.front().message;
   return r.findings.empty() ? "" : r.findings.front();
@@ -200,6 +207,7 @@ TEST_F(SimCertificateRun, EveryEpisodeCertificateAuditsWithItsStaticBoundsChecke
       ASSERT_FALSE(r.malformed) << f << ": " << first_finding(r);
       EXPECT_TRUE(r.valid) << f << ": " << first_finding(r);
       EXPECT_FALSE(has_not_checkable_note(r)) << f;
+      EXPECT_TRUE(has_note(r, "re-derived from the source")) << f;
       // Every entry is checked: the static ones against the bound certificate.
       EXPECT_EQ(r.static_checked + r.adaptive_checked, n * k_count) << f;
       if (kind == BoundKind::Static) {
@@ -329,6 +337,41 @@ TEST_F(SimCertificateRun, TamperingIsCaught) {
     const AllocationAuditReport r = audit(file);
     EXPECT_FALSE(r.valid);
     EXPECT_TRUE(finding_contains(r, "does not verify")) << first_finding(r);
+  }
+}
+
+TEST_F(SimCertificateRun, TheBoundCertificatesSourceScenarioIsCheckedWhenAtHand) {
+  // The scenario beside the certificates, named by its path there.
+  std::filesystem::create_directories(dir_);
+  const std::filesystem::path scenario = dir_ / "copy.yaml";
+  const std::string text = read_file(data_path("small.yaml"));
+  write_file(scenario, text);
+  SetupOptions o;
+  o.bound_certificate_source =
+      verify::CertificateSource{"scenario", scenario.string(), verify::sha256_hex(text)};
+  const mdp::ScenarioReadResult read = mdp::read_scenario_file(scenario.string());
+  ASSERT_TRUE(read.scenario);
+  const SimulationSetup setup = build_setup(*read.scenario, o);
+  const auto files = run_with_certificates(dir_, BoundKind::Static, 2, setup);
+  ASSERT_EQ(files.size(), 2u);
+  {
+    const AllocationAuditReport r = audit(files[0]);
+    EXPECT_TRUE(r.valid) << first_finding(r);
+    EXPECT_TRUE(has_note(r, "re-derived from the source " + scenario.string()));
+  }
+  // The scenario edited after the run: its hash no longer matches.
+  write_file(scenario, text + "# edited\n");
+  {
+    const AllocationAuditReport r = audit(files[0]);
+    EXPECT_FALSE(r.valid);
+    EXPECT_TRUE(finding_contains(r, "has SHA-256")) << first_finding(r);
+  }
+  // The scenario gone: the embedded models are trusted, and the audit says so.
+  std::filesystem::remove(scenario);
+  {
+    const AllocationAuditReport r = audit(files[0]);
+    EXPECT_TRUE(r.valid) << first_finding(r);
+    EXPECT_TRUE(has_note(r, "not at hand")) << (r.notes.empty() ? "" : r.notes.front());
   }
 }
 

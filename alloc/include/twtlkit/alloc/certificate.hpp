@@ -17,14 +17,19 @@
 //    "solver": {"mode": …, "status": …, "upper_bound": x|null, "gap": x|null, "solve_seconds": x,
 //               "message": …}}
 //
-// audit_allocation_certificate re-checks with exact rationals (CGAL), using none of the solver code:
-// (3d) entries ≥ 0, (3c) rows sum to exactly 1, L ∈ [0, 1], thresholds ∈ [0, 1), (4) per task with its
-// exact margin, the stated objective equals Σ P·V exactly, objective ≤ the claimed upper bound;
-// adaptive provenance: the stated L ≤ the Wilson (eq. (9)) or Clopper–Pearson lower bound for those
-// counts (verify/confidence.hpp, decided exactly); static provenance: the referenced bound certificate
-// (path relative to base_dir) has the stated SHA-256, verifies (verify::audit_bound_certificate) and
-// claims a bound ≥ L for that robot and task. The solver's optimality/gap claims are reported, not
-// verified. Cost: O(N·K) rational operations plus the referenced bound audits.
+// audit_allocation_certificate re-checks with exact rationals (CGAL), using none of the solver
+// code: (3d) entries ≥ 0, (3c) rows sum to exactly 1, L ∈ [0, 1], thresholds ∈ [0, 1), (4) per task
+// with its exact margin, the stated objective equals Σ P·V exactly, objective ≤ the claimed upper
+// bound; adaptive provenance: the stated L ≤ the Wilson (eq. (9)) or Clopper–Pearson lower bound
+// for those counts (verify/confidence.hpp, decided exactly); static provenance: the referenced
+// bound certificate (path relative to base_dir) has the stated SHA-256, verifies
+// (verify::audit_bound_certificate) and claims a bound ≥ L for that robot and task (and the named
+// initial state). The bound certificate's source scenario is looked up as written and then beside
+// the bound certificate, like `twtlkit audit` does: when present with the recorded SHA-256 its
+// interval models are re-derived from it (a note says whether they were); present with another
+// SHA-256 is a finding. Each referenced bound certificate is audited once per call. The solver's
+// optimality/gap claims are reported, not verified. Cost: O(N·K) rational operations plus the
+// referenced bound audits.
 
 #include <optional>
 #include <string>
