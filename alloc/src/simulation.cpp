@@ -74,23 +74,32 @@ SimulationSetup build_setup(const mdp::Scenario& scenario, const SetupOptions& o
     setup.starts.push_back(s);
   }
   if (certify) {
-    // As `twtlkit bound` orders them: per robot, per task; the first robot of a type carries the
-    // model, later robots of that type refer to it.
+    // As `twtlkit bound` orders them: per robot, per task. One entry per (type, task) carries the
+    // model — or none, when an earlier type's model for the task is the same model (same
+    // knowledge: mobility, ε_i) — and every other entry refers to it ("model_ref").
     std::vector<verify::BoundEntry> entries;
-    std::map<std::pair<std::size_t, std::size_t>, std::size_t> first_entry;  // (type, task) → entry
+    std::map<std::pair<std::size_t, std::size_t>, std::size_t> owner_of;  // (type, task) → entry
+    std::vector<std::size_t> owners;  // entries that carry their model
     for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
       const mdp::Robot& r = scenario.robots[i];
       for (std::size_t k = 0; k < scenario.tasks.size(); ++k) {
+        verify::BoundEntry e = static_bound_entry(certified.at(r.type)[k], *setup.models[i]->grid,
+                                                  r.id, scenario.tasks[k].name,
+                                                  logic::to_string(*scenario.tasks[k].formula));
         const auto key = std::make_pair(r.type, k);
-        const auto ref = first_entry.find(key);
-        std::optional<std::size_t> model_ref;
-        if (ref != first_entry.end())
-          model_ref = ref->second;
-        else
-          first_entry.emplace(key, entries.size());
-        verify::BoundEntry e = static_bound_entry(
-            certified.at(r.type)[k], *setup.models[i]->grid, r.id, scenario.tasks[k].name,
-            logic::to_string(*scenario.tasks[k].formula), model_ref);
+        auto owner = owner_of.find(key);
+        if (owner == owner_of.end()) {
+          std::size_t index = entries.size();
+          for (std::size_t o : owners)
+            if (entries[o].task == e.task && same_model(entries[o], e)) {
+              index = o;
+              break;
+            }
+          if (index == entries.size()) owners.push_back(index);
+          owner = owner_of.emplace(key, index).first;
+        }
+        if (owner->second != entries.size())
+          refer_to_model(e, entries[owner->second], owner->second);
         // The claim names are those the robots report (TaskModel::static_initial): check, so a
         // naming change in verify cannot silently break every reference.
         const TaskModel& tm = setup.models[i]->tasks[k];

@@ -47,8 +47,7 @@ std::vector<std::string> claim_initial_per_state(const EveryStartBounds& b,
 
 verify::BoundEntry static_bound_entry(const EveryStartBounds& b, const mdp::GridModel& grid,
                                       const std::string& robot, const std::string& task,
-                                      const std::string& formula,
-                                      std::optional<std::size_t> model_ref) {
+                                      const std::string& formula) {
   if (!b.bound.dtmc) throw std::logic_error("static_bound_entry: the interval model was not kept");
   const verify::ProductIntervalModel& m = *b.bound.dtmc;
   verify::BoundEntry e;
@@ -61,7 +60,6 @@ verify::BoundEntry static_bound_entry(const EveryStartBounds& b, const mdp::Grid
   e.quantifier = verify::Quantifier::Min;
   e.model = &m.model;
   e.goal = &m.goal;
-  e.model_ref = model_ref;
   verify::BoundDerivation d;
   d.pi_eps_on = verify::PiEpsOn::Normal;
   for (const verify::StartBound& sb : b.bound.starts) {
@@ -74,6 +72,29 @@ verify::BoundEntry static_bound_entry(const EveryStartBounds& b, const mdp::Grid
   }
   e.derivation = std::move(d);
   return e;
+}
+
+bool same_model(const verify::BoundEntry& a, const verify::BoundEntry& b) {
+  if (!a.model || !a.goal || !b.model || !b.goal) return false;
+  if (a.horizon != b.horizon || a.epsilon != b.epsilon || a.quantifier != b.quantifier)
+    return false;
+  return !verify::first_model_difference(*a.model, *a.goal, *b.model, *b.goal).has_value();
+}
+
+void refer_to_model(verify::BoundEntry& e, const verify::BoundEntry& owner,
+                    std::size_t owner_index) {
+  if (!e.model || !owner.model || !owner.goal)
+    throw std::logic_error("refer_to_model: an entry without a model");
+  for (verify::BoundClaim& c : e.claims) {
+    const auto s = owner.model->find_state(e.model->state_name(c.initial));
+    if (!s)
+      throw std::logic_error("refer_to_model: state '" + e.model->state_name(c.initial) +
+                             "' is not in the referenced model");
+    c.initial = *s;
+  }
+  e.model = owner.model;
+  e.goal = owner.goal;
+  e.model_ref = owner_index;
 }
 
 }  // namespace twtlkit::alloc

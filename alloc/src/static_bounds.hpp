@@ -52,11 +52,24 @@ struct EveryStartBounds {
 
 /// The bound-certificate entry of robot `robot` for task `task` (formula text `formula`), with one
 /// claim per start cell: the initial state of the cell, the cell, and exactly the double the loop
-/// uses. `b` must have been built with keep_model; the entry points into b's model. `model_ref`:
-/// the index of an earlier entry with the same model (robots of one type), written as a reference.
+/// uses. `b` must have been built with keep_model; the entry points into b's model.
 /// Throws std::logic_error when b has no model.
-[[nodiscard]] verify::BoundEntry static_bound_entry(
-    const EveryStartBounds& b, const mdp::GridModel& grid, const std::string& robot,
-    const std::string& task, const std::string& formula, std::optional<std::size_t> model_ref);
+[[nodiscard]] verify::BoundEntry static_bound_entry(const EveryStartBounds& b,
+                                                    const mdp::GridModel& grid,
+                                                    const std::string& robot,
+                                                    const std::string& task,
+                                                    const std::string& formula);
+
+/// Whether two entries carry the same interval model (verify::first_model_difference: states by
+/// name, goal set, choices, successors, exact endpoints) with the same ε_i and horizon — robots of
+/// different types with the same knowledge have one. O(transitions · log d).
+[[nodiscard]] bool same_model(const verify::BoundEntry& a, const verify::BoundEntry& b);
+
+/// Makes `e` use the model of entry `owner` (at index `owner_index` of the certificate, carrying
+/// its own model): model pointers, claims' initial states re-found by name, "model_ref". `owner`'s
+/// model must have e's states by name (same type, or same_model). Throws std::logic_error
+/// otherwise.
+void refer_to_model(verify::BoundEntry& e, const verify::BoundEntry& owner,
+                    std::size_t owner_index);
 
 }  // namespace twtlkit::alloc

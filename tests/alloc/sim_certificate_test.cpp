@@ -375,6 +375,65 @@ TEST_F(SimCertificateRun, TheBoundCertificatesSourceScenarioIsCheckedWhenAtHand)
   }
 }
 
+TEST(SimCertificate, TypesWithTheSameKnowledgeShareOneModel) {
+  // A third type that differs from `ground` only in its true slip and rewards, neither of which
+  // enters the Assumption-1 model: its entries refer to ground's models.
+  std::string text = read_file(data_path("small.yaml"));
+  const std::string types = "robot_types:\n";
+  const std::string robots = "robots:\n";
+  ASSERT_NE(text.find(types), std::string::npos);
+  text.insert(text.find(types) + types.size(),
+              "  ground2: {mobility: ground, epsilon: 0.05, epsilon_estimate: 0.25,\n"
+              "            rewards: [{label: B, reward: 3}]}\n");
+  ASSERT_NE(text.find(robots), std::string::npos);
+  text.insert(text.find(robots) + robots.size(), "  - {id: g3, type: ground2, start: B}\n");
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("twtlkit-sim-cert-" + std::to_string(::getpid()) + "-shared.yaml");
+  write_file(file, text);
+  const mdp::ScenarioReadResult read = mdp::read_scenario(text, file.string());
+  ASSERT_TRUE(read.scenario);
+  SetupOptions o;
+  o.bound_certificate_source =
+      verify::CertificateSource{"scenario", file.string(), verify::sha256_hex(text)};
+  const SimulationSetup setup = build_setup(*read.scenario, o);
+  const nlohmann::json b = nlohmann::json::parse(setup.bound_certificate);
+  std::size_t with_model = 0;
+  for (const auto& e : b["bounds"]) {
+    if (e.contains("model")) ++with_model;
+    // g3 comes first in the file: its entries carry the models that g1's and g2's refer to.
+    if (e["robot"] == "g1" || e["robot"] == "g2") {
+      ASSERT_TRUE(e.contains("model_ref"));
+      EXPECT_EQ(b["bounds"][e["model_ref"].get<std::size_t>()]["robot"], "g3");
+    }
+  }
+  EXPECT_EQ(b["bounds"].size(), 4u * 2u);  // robots × tasks
+  EXPECT_EQ(with_model, 2u * 2u);          // distinct knowledge × tasks
+  verify::AuditOptions ao;
+  ao.read_source = [&](const verify::CertificateSource&) -> std::optional<std::string> {
+    return text;
+  };
+  const verify::AuditReport r = verify::audit_bound_certificate(setup.bound_certificate, "b", ao);
+  std::filesystem::remove(file);
+  EXPECT_TRUE(r.valid) << (r.findings.empty() ? "" : r.findings.front());
+  EXPECT_TRUE(r.model_rederived) << r.model_note;
+  // g1's claims (on g3's model) are g1's own static bounds.
+  for (const verify::AuditedClaim& a : r.claims)
+    if (a.robot == "g1") {
+      const std::size_t k = a.task == setup.task_names[0] ? 0 : 1;
+      ASSERT_EQ(setup.robot_names[2], "g1");
+      const TaskModel& t = setup.models[2]->tasks[k];
+      bool found = false;
+      for (std::size_t s = 0; s < t.static_initial.size(); ++s)
+        if (t.static_initial[s] == a.initial) {
+          found = true;
+          EXPECT_EQ(verify::compare_exact(a.claimed, verify::exact_from_double(t.static_bound[s])),
+                    0);
+        }
+      EXPECT_TRUE(found) << a.initial;
+    }
+}
+
 TEST(SimCertificate, CoordinatorRefusesAReferenceWithoutTheClaimsInitialState) {
   // A robot that does not report its claim's initial state cannot be cited (the audit would
   // compare with the smallest claim of the entry instead).

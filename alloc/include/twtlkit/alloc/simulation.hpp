@@ -12,12 +12,14 @@
 // Certified static bounds: with SetupOptions::bound_certificate_source, build_setup also writes the
 // bound certificate of those static bounds (SimulationSetup::bound_certificate) in the format of
 // `twtlkit bound SCENARIO --from all --policy pi-eps --cert FILE` — one pi-eps entry per robot and
-// task (robots of one type share one model by "model_ref"), one claim per start cell, each claim
-// exactly the double the loop uses (the same StaticBound, not a recomputation), the scenario's
-// SHA-256 and path as its source so the audit can re-derive the models. Every cell is a start
-// because episodes chain (Alg. 2 line 27): a robot starts an episode wherever the last one ended.
-// With SimulationOptions::static_certificate naming that file, every static L[i][k] of the
-// episode problems cites it (coordinator.hpp), so `twtlkit audit` checks static bounds too.
+// task (robots of one type, and types whose interval models are identical — same mobility and
+// ε_i — share one model by "model_ref"), one claim per start cell, each claim exactly the double
+// the loop uses (the same StaticBound, not a recomputation), the scenario's SHA-256 and path as its
+// source so the audit can re-derive the models. Every cell is a start because episodes chain
+// (Alg. 2 line 27): a robot starts an episode wherever the last one ended. With
+// SimulationOptions::static_certificate naming that file, every static L[i][k] of the episode
+// problems cites it (coordinator.hpp), so `twtlkit audit` checks static bounds too. Size: Case 1
+// (8 robots, 4 tasks, 8×8 grid, T = 47) gives 3.3 MB, audited in about 1.2 s.
 //
 // Reproducibility: robot i of iteration m draws from make_stream(seed, m, i) only, and the solver
 // is deterministic, so a run's numbers do not depend on threads (case_study.hpp runs iterations in
