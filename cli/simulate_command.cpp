@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -256,6 +257,15 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
         err << "error: " << join(dir, "certificates") << " exists; pass --force to replace it\n";
         return 2;
       }
+    } else if (req.certificates_every > 0 && std::filesystem::is_directory(dir / "certificates")) {
+      // --force replaces an earlier run's certificates: remove the files this command writes (a
+      // longer earlier run would otherwise leave episode certificates citing a stale
+      // static-bounds.json); anything else in the folder is left alone.
+      static const std::regex ours(R"((static|adaptive)-it\d+-ep\d+\.json|static-bounds\.json)");
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(dir / "certificates", ec))
+        if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), ours))
+          std::filesystem::remove(entry.path(), ec);
     }
   }
 
