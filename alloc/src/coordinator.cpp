@@ -2,6 +2,7 @@
 #include "twtlkit/alloc/coordinator.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <ctime>
 
 #include "twtlkit/verify/confidence.hpp"
@@ -54,6 +55,13 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
   }
   AllocationProblem problem =
       make_problem("episode", task_names_, thresholds_, std::move(names), value, lower);
+  // P_k as the scenario states it (0.7, not the double 0.6999999999999999555…): the shortest decimal
+  // that reads back as the same double, so (4) is certified against the specification's threshold.
+  for (Task& task : problem.tasks) {
+    char buffer[64];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, task.threshold.value);
+    if (ec == std::errc()) task.threshold.text.assign(buffer, end);
+  }
   // Provenance of every bound, so a certificate of this problem can be audited (issue 4).
   problem.provenance.reserve(stats.size() * k_count);
   const StaticBoundReference& cert = options_.static_certificate;

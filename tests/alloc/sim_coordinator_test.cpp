@@ -72,6 +72,19 @@ TEST(SimCoordinator, AdaptiveFeasibleIsUsed) {
   EXPECT_EQ(Coordinator::assignment(d, 1).distribution, (std::vector<double>{1.0, 0.0}));
 }
 
+TEST(SimCoordinator, ThresholdsKeepTheDecimalTheScenarioStates) {
+  // 0.7 is certified as 7/10, not as the double 0.6999999999999999555910790149937383830547332763671875.
+  auto script = std::make_shared<ScriptedSolver>(ScriptedSolver{0.0, {}, {}});
+  Coordinator c({"t", "u", "v"}, {0.7, 0.9, 1e-5}, {"a"}, {},
+                [script](const AllocationProblem& p, const Allocation* w) { return (*script)(p, w); });
+  const auto d = c.allocate({robot(0, {{0.95, 0.95}, {0.95, 0.95}, {0.95, 0.95}}, 0.0)});
+  ASSERT_EQ(d.problem.tasks.size(), 3u);
+  EXPECT_EQ(d.problem.tasks[0].threshold.text, "0.7");
+  EXPECT_EQ(d.problem.tasks[1].threshold.text, "0.9");
+  EXPECT_EQ(d.problem.tasks[2].threshold.text, "1e-05");
+  EXPECT_FALSE(validate(d.problem).has_value());
+}
+
 TEST(SimCoordinator, FallsBackToStaticWhenAdaptiveInfeasible) {
   auto script = std::make_shared<ScriptedSolver>(ScriptedSolver{0.5, {}, {}});
   Coordinator c({"t"}, {0.5}, {"a", "b"}, {},
