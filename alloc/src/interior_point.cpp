@@ -61,6 +61,7 @@ struct Structure {
   std::vector<double> rhs;                 ///< c_r
   std::vector<double> grad_f;              ///< −V / scale per variable
   double scale = 1.0;
+  bool unsatisfiable_rhs = false;          ///< some c_r is −∞ or NaN (a threshold whose double is 1)
   [[nodiscard]] std::size_t rows() const { return task.size(); }
 };
 
@@ -70,7 +71,11 @@ Structure make_structure(const AllocationProblem& p, const std::vector<double>& 
   st.cols = p.num_tasks() + 1;
   st.vars = st.n * st.cols;
   for (std::size_t k = 0; k < p.num_tasks(); ++k) {
-    if (!std::isfinite(rhs[k])) continue;
+    if (rhs[k] == kInf) continue;  // vacuous task (P_k = 0)
+    if (!std::isfinite(rhs[k])) {
+      st.unsatisfiable_rhs = true;
+      continue;
+    }
     st.task.push_back(k);
     st.rhs.push_back(rhs[k]);
   }
@@ -234,7 +239,7 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
   std::vector<double> a(n), u(n), ry(n), e_diag(rows), x_trial(vars), g_trial, s_trial;
   SmallMatrix schur(static_cast<Index>(rows), static_cast<Index>(rows));
   Eigen::MatrixXd b_mat(static_cast<Index>(n), static_cast<Index>(rows));
-  SmallVector rhs_l(static_cast<Index>(rows));
+  SmallVector rhs_l(static_cast<Index>(rows)), jacobi(static_cast<Index>(rows));
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(static_cast<Index>(rows));
 
   for (int iter = 0;; ++iter) {
@@ -329,7 +334,15 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
             }
             schur(static_cast<Index>(r), static_cast<Index>(q)) = schur(static_cast<Index>(q), static_cast<Index>(r)) = sum;
           }
+        // Symmetric diagonal scaling (a congruence: inertia unchanged) before the eigen-decomposition:
+        // an inactive row's E = s/λ can be 1e14 near the end while an active row's eigenvalue is 1e-8,
+        // and an unscaled cutoff would call the latter singular.
+        for (std::size_t r = 0; r < rows; ++r) {
+          const double diagonal = std::fabs(schur(static_cast<Index>(r), static_cast<Index>(r)));
+          jacobi(static_cast<Index>(r)) = diagonal > 0 && std::isfinite(diagonal) ? 1.0 / std::sqrt(diagonal) : 1.0;
+        }
         if (rows > 0) {
+          schur = jacobi.asDiagonal() * schur * jacobi.asDiagonal();
           eig.compute(schur);
           if (eig.info() != Eigen::Success) singular = true;
         }
@@ -358,8 +371,9 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
             rhs_l(static_cast<Index>(r)) = w;
           }
           if (rows > 0) {
-            const SmallVector sol =
-                eig.eigenvectors() * (eig.eigenvalues().cwiseInverse().asDiagonal() * (eig.eigenvectors().transpose() * rhs_l));
+            const SmallVector scaled_rhs = jacobi.asDiagonal() * rhs_l;
+            const SmallVector sol = jacobi.asDiagonal() *
+                (eig.eigenvectors() * (eig.eigenvalues().cwiseInverse().asDiagonal() * (eig.eigenvectors().transpose() * scaled_rhs)));
             for (std::size_t r = 0; r < rows; ++r) dl[r] = sol(static_cast<Index>(r));
           }
           for (std::size_t i = 0; i < n; ++i) {
@@ -460,7 +474,11 @@ std::vector<double> interior_start(const Structure& st, const std::vector<double
     double sum = 0.0;
     for (std::size_t k = 0; k < st.cols; ++k) {
       const std::size_t j = i * st.cols + k;
-      double v = start != nullptr ? (*start)[j] : 1.0 / static_cast<double>(st.cols);
+      // Cold starts: the uniform point, perturbed by a deterministic 10⁻³ so that identical robots
+      // are not kept exactly symmetric (Newton steps preserve symmetry, and phase 1 can stall at a
+      // symmetric saddle point where an asymmetric allocation is feasible).
+      const double wiggle = static_cast<double>((i * 7919 + k * 104729) % 2001) / 1000.0 - 1.0;
+      double v = start != nullptr ? (*start)[j] : (1.0 + 1e-3 * wiggle) / static_cast<double>(st.cols);
       v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
       x[j] = std::max(v, push);
       sum += x[j];
@@ -480,6 +498,21 @@ LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::v
     out.status = "too many tasks for the interior-point solver";
     return out;
   }
+  if (st.unsatisfiable_rhs) {
+    out.status = "a threshold rounds to 1 in floating point; the float model cannot represent it";
+    return out;
+  }
+  // A row that cannot be met even with every robot fully on its task is infeasible in the float
+  // model (h is decreasing in x): say so at once instead of letting phase 1 run to its limit.
+  for (std::size_t r = 0; r < st.rows(); ++r) {
+    double best = 0.0;
+    for (std::size_t i = 0; i < st.n; ++i)
+      if (problem.l(i, st.task[r]) > 0) best += log_term(1.0, problem.l(i, st.task[r])).value;
+    if (!(best < st.rhs[r])) {
+      out.status = "task " + std::to_string(st.task[r]) + " cannot be met in the floating-point model";
+      return out;
+    }
+  }
   const bool warm = start != nullptr && start->size() == st.vars;
   std::vector<double> x = interior_start(st, warm ? start : nullptr, warm ? options.warm_bound_push : options.bound_push);
   std::vector<double> g;
@@ -493,7 +526,11 @@ LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::v
     const auto r1 = phase1.run(x, options.mu_init, iterations_left);
     out.iterations += r1.iterations;
     iterations_left -= r1.iterations;
-    if (!r1.feasible_found) {
+    // Any strictly feasible end point will do, also when phase 1 converged with τ in (−margin, 0].
+    constraint_values(problem, st, x, g);
+    bool feasible = true;
+    for (std::size_t r = 0; r < st.rows(); ++r) feasible = feasible && st.rhs[r] - g[r] > 0;
+    if (!r1.feasible_found && !feasible) {
       out.status = "phase 1: " + r1.status;
       out.x = x;
       return out;

@@ -43,10 +43,17 @@ ExactCheck check_exact(const AllocationProblem& p, detail::LazyExactProblem& exa
   c.constraints_ok = true;
   std::vector<double> column(a.robots);
   for (std::size_t k = 0; k < p.num_tasks(); ++k) {
-    for (std::size_t i = 0; i < a.robots; ++i) column[i] = a.at(i, k);
-    const auto filter = detail::filter_task_margin(p, k, column);
+    bool finite = true;
+    for (std::size_t i = 0; i < a.robots; ++i) {
+      column[i] = a.at(i, k);
+      finite = finite && std::isfinite(column[i]);
+    }
     bool violated = false;
-    if (filter.sign == detail::MarginFilter::Sign::NonNegative) {
+    const auto filter = finite ? detail::filter_task_margin(p, k, column) : detail::MarginFilter{};
+    if (!finite) {  // not an allocation at all; never hand NaN or ±∞ to the rationals
+      c.margin.push_back(-std::numeric_limits<double>::infinity());
+      violated = true;
+    } else if (filter.sign == detail::MarginFilter::Sign::NonNegative) {
       c.margin.push_back(filter.lower);
     } else {
       std::vector<Q> q_column(a.robots);
@@ -293,9 +300,9 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
       } else if (warm == nullptr) {
         starts.push_back({nullptr, 0.1});
       }
-      // Every start's local optimum, ranked by its float objective; only the best is rounded and
-      // repaired exactly (the rest only if that fails), since the exact work dominates a small solve.
-      // A start whose point cannot be repaired is retried with a larger safety margin.
+      // Every start's end point is rounded and repaired (cheap now that the interval filter settles
+      // most checks) and the best repaired point is kept; converged solves win ties. If no start's
+      // point can be repaired, all are retried with a larger safety margin.
       std::optional<Allocation> found;
       for (double margin : {options.safety_margin, 1e3 * options.safety_margin + 1e-9}) {
         struct Candidate {
@@ -310,17 +317,21 @@ AllocationResult solve_allocation(const AllocationProblem& p, const SolveOptions
           const double objective = objective_value(p, from_x(p, local.x));
           candidates.push_back({std::move(local), start.point != nullptr, objective});
         }
-        std::stable_sort(candidates.begin(), candidates.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.objective > b.objective; });
+        std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+          return a.local.converged != b.local.converged ? a.local.converged : a.objective > b.objective;
+        });
+        double best_objective = -std::numeric_limits<double>::infinity();
         for (const Candidate& c : candidates) {
           auto point = detail::round_and_repair(p, exact, c.local.x);
           if (!point) continue;
+          const double objective = objective_value(p, *point);
+          if (found && !(objective > best_objective)) continue;
+          best_objective = objective;
           found = std::move(point);
           r.status = SolveStatus::Feasible;
           r.message = c.local.status + " (" + std::to_string(c.local.iterations) + " iterations" +
                       (c.warm ? ", warm start" : "") + "; best of " + std::to_string(candidates.size()) +
                       " start(s)), rounded and verified exactly";
-          break;
         }
         if (found) break;
       }

@@ -8,6 +8,7 @@
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Fraction_traits.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -89,16 +90,30 @@ TEST(ExactCheck, ThresholdsAtTheExactMarginAndOneHairAway) {
       Q threshold;
       bool feasible;
     };
-    for (const Probe& probe : {Probe{zero_margin_threshold, true}, Probe{zero_margin_threshold - hair, true},
-                               Probe{zero_margin_threshold + hair, false}}) {
-      problem.tasks[0].threshold = ExactValue{CGAL::to_double(probe.threshold), decimal_text(probe.threshold)};
-      const ExactCheck check = check_allocation_exact(problem, a);
-      EXPECT_TRUE(check.rows_ok);
-      EXPECT_EQ(check.constraints_ok, probe.feasible) << "case " << c << " threshold " << problem.tasks[0].threshold.text;
-      ASSERT_EQ(check.margin.size(), 1u);
-      // The reported margin is a lower bound on the exact one (here 0 or ±10^-40).
-      EXPECT_LE(Q(check.margin[0]), zero_margin_threshold - probe.threshold) << "case " << c;
-    }
+    // The stored doubles may be off from their texts by as much as validate() allows (4ε for values
+    // in [0, 1]); the adversarial direction is L's double above its text and P_k's below. Each
+    // combination of shifts by exactly 4ε = 2^-50 (exact for values below 1) is probed.
+    const double shift = std::ldexp(1.0, -50);
+    for (int l_shift : {-1, 0, 1})
+      for (int t_shift : {-1, 0, 1})
+        for (const Probe& probe : {Probe{zero_margin_threshold, true}, Probe{zero_margin_threshold - hair, true},
+                                   Probe{zero_margin_threshold + hair, false}}) {
+          for (std::size_t i = 0; i < n; ++i) {
+            const double d = CGAL::to_double(l_exact[i]);
+            const double moved = d + l_shift * shift;
+            problem.lower_bound[i].value = moved >= 0.0 && moved <= 1.0 ? moved : d;
+          }
+          const double t = CGAL::to_double(probe.threshold);
+          problem.tasks[0].threshold = ExactValue{t + t_shift * shift, decimal_text(probe.threshold)};
+          ASSERT_FALSE(validate(problem).has_value()) << *validate(problem);
+          const ExactCheck check = check_allocation_exact(problem, a);
+          EXPECT_TRUE(check.rows_ok);
+          EXPECT_EQ(check.constraints_ok, probe.feasible)
+              << "case " << c << " threshold " << problem.tasks[0].threshold.text << " shifts " << l_shift << "," << t_shift;
+          ASSERT_EQ(check.margin.size(), 1u);
+          // The reported margin is a lower bound on the exact one (here 0 or ±10^-40).
+          EXPECT_LE(Q(check.margin[0]), zero_margin_threshold - probe.threshold) << "case " << c;
+        }
     ++cases;
   }
   EXPECT_GE(cases, 200);

@@ -144,22 +144,61 @@ TEST(LocalSolvers, InteriorPointIsReentrantAndDeterministic) {
   for (auto& th : threads) th.join();
   for (std::size_t t = 0; t < problems.size(); ++t) {
     ASSERT_TRUE(found(sequential[t]));
+    EXPECT_NE(sequential[t].message.find("interior point"), std::string::npos) << sequential[t].message;
     EXPECT_EQ(sequential[t].allocation.p, parallel[t].allocation.p) << t;
   }
 }
 
-TEST(LocalSolvers, ManyTasksGoToIpopt) {
-  // Above 64 non-vacuous tasks the own solver declines and Ipopt answers.
+AllocationProblem many_tasks(std::size_t k_count, std::size_t vacuous) {
   RandomInstanceOptions o;
   o.robots = 70;
-  o.tasks = 70;
+  o.tasks = k_count;
   o.seed = 3;
   o.t_lo = 0.05;
   o.t_hi = 0.1;
-  const auto p = random_instance(o);
-  const auto r = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
-  ASSERT_TRUE(found(r)) << r.message;
-  EXPECT_NE(r.message.find("Ipopt"), std::string::npos) << r.message;
+  AllocationProblem p = random_instance(o);
+  for (std::size_t k = 0; k < vacuous; ++k) p.tasks[k].threshold = ExactValue{0.0, "0"};
+  return p;
+}
+
+TEST(LocalSolvers, AboveSixtyFourTasksIpoptAnswers) {
+  // The own solver's dense K'×K' storage holds 64 non-vacuous tasks; above that it declines.
+  const auto at_limit = solve_allocation(many_tasks(64, 0), stochastic(LocalSolver::InteriorPoint));
+  ASSERT_TRUE(found(at_limit)) << at_limit.message;
+  EXPECT_EQ(at_limit.message.rfind("interior point", 0), 0u) << at_limit.message;
+  const auto over = solve_allocation(many_tasks(65, 0), stochastic(LocalSolver::InteriorPoint));
+  ASSERT_TRUE(found(over)) << over.message;
+  EXPECT_NE(over.message.find("too many tasks"), std::string::npos) << over.message;
+  // Vacuous tasks (P_k = 0) have no row, so 65 tasks with one vacuous stay with the own solver.
+  const auto vacuous = solve_allocation(many_tasks(65, 1), stochastic(LocalSolver::InteriorPoint));
+  ASSERT_TRUE(found(vacuous)) << vacuous.message;
+  EXPECT_EQ(vacuous.message.rfind("interior point", 0), 0u) << vacuous.message;
+}
+
+TEST(LocalSolvers, EdgeCasesAreSolvedByTheOwnSolver) {
+  struct Case {
+    const char* what;
+    AllocationProblem problem;
+    double objective;  // the known optimum
+  };
+  std::vector<Case> cases;
+  // Every task vacuous: no rows at all; each robot takes its best column.
+  cases.push_back({"no rows", make_problem("e1", {"a", "b"}, {0.0, 0.0}, {"r1", "r2"}, {1, 3, 2, 5, 4, 0}, {0.5, 0.5, 0.5, 0.5}), 8.0});
+  // A vacuous task whose lower bounds are all 0, beside a real one.
+  cases.push_back({"zero column", make_problem("e2", {"a", "b"}, {0.5, 0.0}, {"r1"}, {0, 9, 1}, {1.0, 0.0}), 4.5});  // x_a = 0.5 (L = 1), the rest on b (value 9)
+  // Two identical robots with L = 1 and two tasks at 0.9 each: only asymmetric points are feasible
+  // (one robot ≥ 0.9 on each task, or mixtures), and the symmetric start must not stall.
+  cases.push_back({"symmetric", make_problem("e3", {"a", "b"}, {0.9, 0.9}, {"r1", "r2"}, {0, 0, 1, 0, 0, 1}, {1, 1, 1, 1}), -1.0});
+  // All values zero: any feasible point is optimal.
+  cases.push_back({"zero values", make_problem("e4", {"a"}, {0.6}, {"r1", "r2"}, {0, 0, 0, 0}, {0.7, 0.7}), 0.0});
+  for (const Case& c : cases) {
+    const auto r = solve_allocation(c.problem, stochastic(LocalSolver::InteriorPoint));
+    ASSERT_TRUE(found(r)) << c.what << ": " << r.message;
+    EXPECT_EQ(r.message.rfind("interior point", 0), 0u) << c.what << ": " << r.message;
+    if (c.objective >= 0) {
+      EXPECT_NEAR(r.objective, c.objective, 1e-6) << c.what;
+    }
+  }
 }
 
 }  // namespace
