@@ -81,10 +81,9 @@ std::string write_bound_certificate(const CertificateSource& source,
 }
 
 std::string certificate_kind(std::string_view json_text) {
-  logic::Diagnostics ignored;
-  auto parsed = detail::parse_json(json_text, "", ignored);
-  if (!parsed || !parsed->doc.is_object() || !parsed->doc.contains("kind")) return "";
-  return detail::string_value(parsed->doc["kind"]).value_or("");
+  // Reads only up to the top-level "kind" (certificates can be tens of MB; the audit parses them
+  // fully afterwards anyway).
+  return detail::top_level_string(json_text, "kind").value_or("");
 }
 
 AuditReport audit_bound_certificate(std::string_view text, const std::string& file,

@@ -46,8 +46,10 @@ std::string escape_pointer_token(const std::string& key) {
 
 class Builder : public nlohmann::json_sax<json> {
  public:
-  Builder(ParsedJson& out, const std::size_t& position, std::string_view text)
-      : out_(out), position_(position), text_(text) {}
+  /// offsets: where to record every value's offset by JSON pointer, or nullptr (no pointers kept).
+  Builder(ParsedJson& out, const std::size_t& position, std::string_view text,
+          std::unordered_map<std::string, std::size_t>* offsets)
+      : out_(out), position_(position), text_(text), offsets_(offsets) {}
 
   bool null() override { return put(json(nullptr)); }
   bool boolean(bool v) override { return put(json(v)); }
@@ -105,14 +107,14 @@ class Builder : public nlohmann::json_sax<json> {
   }
 
   std::string child_pointer() {
-    if (stack_.empty()) return "";
+    if (stack_.empty() || offsets_ == nullptr) return "";
     Frame& top = stack_.back();
     if (top.value->is_array()) return top.pointer + "/" + std::to_string(top.value->size());
     return top.pointer + "/" + escape_pointer_token(key_);
   }
 
   json* insert(json v, const std::string& pointer) {
-    out_.offsets[pointer] = token_offset();
+    if (offsets_ != nullptr) (*offsets_)[pointer] = token_offset();
     if (stack_.empty()) {
       out_.doc = std::move(v);
       return &out_.doc;
@@ -148,6 +150,7 @@ class Builder : public nlohmann::json_sax<json> {
   ParsedJson& out_;
   const std::size_t& position_;
   std::string_view text_;
+  std::unordered_map<std::string, std::size_t>* offsets_;
   std::vector<Frame> stack_;
   std::string key_;
 };
@@ -165,13 +168,75 @@ std::pair<std::uint32_t, std::uint32_t> line_col(std::string_view text, std::siz
   return {line, col};
 }
 
+/// Offsets of every value (the second pass of located()).
+std::unordered_map<std::string, std::size_t> all_offsets(std::string_view text) {
+  ParsedJson scratch;
+  std::unordered_map<std::string, std::size_t> offsets;
+  std::size_t position = 0;
+  Builder builder(scratch, position, text, &offsets);
+  CountingIterator first{text.data(), text.data(), &position};
+  CountingIterator last{text.data() + text.size(), text.data(), nullptr};
+  (void)json::sax_parse(first, last, &builder);  // on a syntax error: the offsets read so far
+  return offsets;
+}
+
+// Finds the top-level member `key` and stops; depth counts open containers.
+class TopLevelString : public nlohmann::json_sax<json> {
+ public:
+  explicit TopLevelString(const std::string& key) : key_(key) {}
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t& v) override {
+    if (depth_ == 1 && matched_) {
+      result = v;
+      return false;  // found: stop reading
+    }
+    return value();
+  }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(); }
+  bool key(string_t& k) override {
+    matched_ = depth_ == 1 && k == key_;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return depth_ == 0 ? false : open(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+  std::optional<std::string> result;
+
+ private:
+  bool value() { return !(depth_ == 1 && matched_); }  // the member exists but is not a string: stop
+  bool open() {
+    if (depth_ == 1 && matched_) return false;
+    ++depth_;
+    return true;
+  }
+  bool close() {
+    --depth_;
+    return depth_ > 0;
+  }
+  const std::string& key_;
+  int depth_ = 0;
+  bool matched_ = false;
+};
+
 }  // namespace
+
+std::optional<std::string> top_level_string(std::string_view text, const std::string& key) {
+  TopLevelString handler(key);
+  (void)json::sax_parse(text.begin(), text.end(), &handler);
+  return handler.result;
+}
 
 std::optional<ParsedJson> parse_json(std::string_view text, const std::string& file,
                                      logic::Diagnostics& diagnostics) {
   ParsedJson parsed;
   std::size_t position = 0;
-  Builder builder(parsed, position, text);
+  Builder builder(parsed, position, text, nullptr);
   CountingIterator first{text.data(), text.data(), &position};
   CountingIterator last{text.data() + text.size(), text.data(), nullptr};
   const bool ok = json::sax_parse(first, last, &builder);
@@ -222,17 +287,19 @@ std::optional<std::uint64_t> unsigned_value(const json& v) {
 
 logic::Diagnostic located(const ParsedJson& parsed, std::string_view text, const std::string& file,
                           const std::string& pointer, std::string message, std::string expected) {
+  if (!parsed.offsets) parsed.offsets = all_offsets(text);
+  const auto& offsets = *parsed.offsets;
   std::string p = pointer;
-  auto it = parsed.offsets.find(p);
-  while (it == parsed.offsets.end() && !p.empty()) {
+  auto it = offsets.find(p);
+  while (it == offsets.end() && !p.empty()) {
     p = p.substr(0, p.rfind('/'));
-    it = parsed.offsets.find(p);
+    it = offsets.find(p);
   }
   logic::Diagnostic d;
   d.message = std::move(message);
   d.expected = std::move(expected);
   d.where.file = file;
-  if (it != parsed.offsets.end()) {
+  if (it != offsets.end()) {
     const auto [line, col] = line_col(text, it->second);
     d.where.line = line;
     d.where.column = col;

@@ -21,12 +21,19 @@ namespace twtlkit::verify::detail {
 struct ParsedJson {
   nlohmann::json doc;
   /// Byte offset of every object/array/value, keyed by its JSON pointer ("/transitions/3/lower").
-  std::unordered_map<std::string, std::size_t> offsets;
+  /// Built on the first located() call by a second pass over the text: recording a pointer string
+  /// for every value of a 38 MB certificate took a third of its audit time and most of its memory,
+  /// and only error paths need it.
+  mutable std::optional<std::unordered_map<std::string, std::size_t>> offsets;
 };
 
 /// Parses `text`; on a syntax error returns nullopt and a located diagnostic.
 std::optional<ParsedJson> parse_json(std::string_view text, const std::string& file,
                                      logic::Diagnostics& diagnostics);
+
+/// The string value of the top-level object's member `key`, read without building the document
+/// (stops as soon as it is found); nullopt when absent, not a string, or the text is not an object.
+std::optional<std::string> top_level_string(std::string_view text, const std::string& key);
 
 /// True for a value that was a JSON number in the source.
 bool is_number(const nlohmann::json& v);
