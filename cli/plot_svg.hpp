@@ -68,6 +68,7 @@ struct SimulateRequest {
   std::uint64_t iterations = 20;
   std::string bounds = "both";      ///< adaptive | static | both
   std::string confidence = "wilson";
+  std::string solver = "interior-point";  ///< local NLP solver of the allocations: interior-point | ipopt
   std::uint64_t seed = 1;
   unsigned threads = 2;
   std::string out_dir;              ///< empty: no files

@@ -282,6 +282,8 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
   o.bounds = kinds;
   o.seed = req.seed;
   o.threads = std::max(1u, req.threads);
+  alloc::SolveOptions solve_options;
+  if (req.solver == "ipopt") solve_options.local_solver = alloc::LocalSolver::Ipopt;
   if (req.confidence == "clopper-pearson")
     o.agent.confidence.method = alloc::ConfidenceMethod::ClopperPearson;
   else if (req.confidence != "wilson") {
@@ -331,7 +333,7 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
       }
       o.static_certificate = {kStaticBoundsFile, verify::sha256_hex(setup.bound_certificate)};
     }
-    result = alloc::run_case_one(setup, o, alloc::stochastic_solver(), alloc::stochastic_replanner());
+    result = alloc::run_case_one(setup, o, alloc::stochastic_solver(solve_options), alloc::stochastic_replanner(solve_options));
     if (req.case_two) {
       alloc::CaseTwoOptions c2;
       c2.episodes = req.case_two_episodes;
@@ -339,7 +341,7 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
       c2.agent = o.agent;
       Progress p2("case 2");
       c2.progress = [&](std::uint64_t done, std::uint64_t total) { p2.update(done, total); };
-      case_two = alloc::run_case_two(scenario, c2, alloc::stochastic_solver());
+      case_two = alloc::run_case_two(scenario, c2, alloc::stochastic_solver(solve_options));
     }
   } catch (const alloc::CoordinatorError& e) {
     err << "error: " << req.scenario_file << ": " << e.what() << "\n";
@@ -423,6 +425,11 @@ void register_simulate(CLI::App& app, Context& context) {
                   "confidence bound of the adaptive bounds: wilson (eq. 9, approximate coverage) | "
                   "clopper-pearson (exact coverage)")
       ->check(CLI::IsMember({"wilson", "clopper-pearson"}))
+      ->capture_default_str();
+  cmd->add_option("--solver", req->solver,
+                  "local NLP solver of every allocation: interior-point (own, default) | ipopt (serialized: "
+                  "MUMPS is not thread-safe; ~20x slower)")
+      ->check(CLI::IsMember({"interior-point", "ipopt"}))
       ->capture_default_str();
   cmd->add_option("--seed", req->seed, "random seed")->capture_default_str();
   cmd->add_option("--threads", req->threads,
