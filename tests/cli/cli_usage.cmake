@@ -1,0 +1,91 @@
+# --help of the program and of every command (exit 0, names the command's options); an unknown
+# option, a missing required argument and an option without its value are usage errors (exit 2,
+# a message on stderr, nothing on stdout).
+include(${CMAKE_CURRENT_LIST_DIR}/cli_test_lib.cmake)
+
+twt(top --help)
+expect_help(top check monitor dfa simulate demo verify bound audit export allocate)
+twt(version --version)
+expect_rc(version 0)
+expect_match(version out "[0-9]+\\.[0-9]+")
+twt(none)
+expect_usage_error(none)
+twt(unknown_top --no-such-option)
+expect_usage_error(unknown_top)
+
+twt(h_check check --help)
+expect_help(h_check "--expr" "--format" "--no-dfa" "stdin")
+twt(h_monitor monitor --help)
+expect_help(h_monitor "--expr" "--trace" "--format" "stdin")
+twt(h_dfa dfa --help)
+expect_help(h_dfa "--expr" "--index" "--relaxed" "--minimize" "--format" "--output" "--force" "--max-states")
+twt(h_simulate simulate --help)
+expect_help(h_simulate "--episodes" "--iterations" "--bounds" "--confidence" "--seed" "--threads" "--out"
+  "--certificates" "--case2" "--format" "--force")
+twt(h_demo demo --help)
+expect_help(h_demo "--full" "--out" "--seed" "--threads" "--force")
+twt(h_verify verify --help)
+expect_help(h_verify "--horizon" "--quantifier" "--exact" "--cert" "--policy-out" "--format" "--force")
+twt(h_bound bound --help)
+expect_help(h_bound "--robot" "--task" "--from" "--policy" "--pi-eps-on" "--cert" "--format" "--force")
+twt(h_audit audit --help)
+expect_help(h_audit "--format")
+twt(h_export export --help)
+expect_help(h_export "prism")
+twt(h_prism export prism --help)
+expect_help(h_prism "--robot" "--task" "--policy" "--horizon" "--output" "--force")
+twt(h_allocate allocate --help)
+expect_help(h_allocate "--mode" "--solver" "--gap" "--time-limit" "--cert" "--force" "--format")
+
+# An unknown option, per command (the other arguments valid, so the option is what is rejected).
+set(tiny "${SPECS}/tiny.idtmc.json")
+set(case1 "${SPECS}/paper-case1.yaml")
+set(inst "${SPECS}/case2-x1.instance.json")
+twt(u_check check "${SPECS}/fig2.twtl" --bogus)
+twt(u_monitor monitor "${SPECS}/fig2.twtl" --trace /dev/null --bogus)
+twt(u_dfa dfa "${SPECS}/fig2.twtl" --bogus)
+twt(u_simulate simulate "${case1}" --bogus)
+twt(u_demo demo --bogus)
+twt(u_verify verify "${tiny}" --horizon 1 --bogus)
+twt(u_bound bound "${case1}" --bogus)
+twt(u_audit audit "${tiny}" --bogus)
+twt(u_prism export prism "${tiny}" --bogus)
+twt(u_allocate allocate "${inst}" --bogus)
+foreach(id u_check u_monitor u_dfa u_simulate u_demo u_verify u_bound u_audit u_prism u_allocate)
+  expect_usage_error(${id})
+  expect_match(${id} err "--bogus")
+endforeach()
+
+# A missing required argument / input.
+twt(m_check check)
+twt(m_monitor monitor -e "a")            # no --trace
+twt(m_monitor2 monitor --trace /dev/null) # no formula
+twt(m_dfa dfa)
+twt(m_dfa2 dfa -e "a" "${SPECS}/fig2.twtl") # both inputs
+twt(m_simulate simulate)
+twt(m_verify verify "${tiny}")          # no --horizon
+twt(m_verify2 verify --horizon 1)
+twt(m_bound bound)
+twt(m_audit audit)
+twt(m_export export)
+twt(m_prism export prism)
+twt(m_allocate allocate)
+foreach(id m_check m_monitor m_monitor2 m_dfa m_dfa2 m_simulate m_verify m_verify2 m_bound m_audit
+    m_export m_prism m_allocate)
+  expect_usage_error(${id})
+endforeach()
+expect_match(m_monitor err "--trace")
+expect_match(m_verify err "--horizon")
+
+# An option without its value, or a value outside its documented set or range.
+twt(v_check check -e)
+twt(v_format check "${SPECS}/fig2.twtl" --format yaml)
+twt(v_episodes simulate "${case1}" --episodes 0)
+twt(v_threads simulate "${case1}" --threads 1000)
+twt(v_bounds simulate "${case1}" --bounds none)
+twt(v_solver allocate "${inst}" --solver cplex)
+twt(v_horizon verify "${tiny}" --horizon x)
+twt(v_index dfa "${SPECS}/fig2.twtl" --index)
+foreach(id v_check v_format v_episodes v_threads v_bounds v_solver v_horizon v_index)
+  expect_usage_error(${id})
+endforeach()
