@@ -99,3 +99,31 @@ twt(audit_missing audit no-such.json)
 expect_usage_error(audit_missing)
 twt(alloc_missing allocate no-such.json)
 expect_usage_error(alloc_missing)
+
+# Global mode (README example): proven optimal within the default gap.
+twt(global allocate "${SPECS}/case2-x6.instance.json" --mode global --format json)
+expect_rc(global 0)
+expect_json_eq(global "${global_out}" global mode)
+expect_json_eq(global "${global_out}" optimal status)
+
+# Adaptive provenances (specs/tiny-adaptive.instance.json): audit re-derives the Wilson bound from
+# n and n_S. For n = 200, n_S = 180, z = 2.58 (eq. 9): (0.9 + z^2/400 - z sqrt(0.09/200 + z^2/160000))
+# / (1 + z^2/200) = 0.831754..., so a certified lower bound of 0.8317 passes and 0.8318 does not.
+twt(adaptive allocate "${SPECS}/tiny-adaptive.instance.json" --cert adaptive.json)
+expect_rc(adaptive 0)
+twt(adaptive_audit audit adaptive.json)
+expect_rc(adaptive_audit 0)
+expect_match(adaptive_audit out "4 adaptive and 0 static provenances" "\nVALID")
+file(READ "${WORK}/adaptive.json" cert)
+expect_json_eq(adaptive "${cert}" 180 provenance 0 0 n_success)
+string(JSON below SET "${cert}" lower_bound 0 0 "\"0.8317\"")
+file(WRITE "${WORK}/below.json" "${below}")
+twt(below audit below.json)
+expect_rc(below 0)
+expect_match(below out "\nVALID")
+string(JSON above SET "${cert}" lower_bound 0 0 "\"0.8318\"")
+file(WRITE "${WORK}/above.json" "${above}")
+twt(above audit above.json)
+expect_rc(above 1)
+expect_match(above out "violation: provenance\\[0\\]\\[0\\]: lower bound 0\\.8318 exceeds the Wilson \\(z = 2\\.58\\) lower bound for n = 200, n_S = 180"
+  "\nINVALID")

@@ -58,3 +58,17 @@ expect_usage_error(notrace)
 twt(badspec monitor -e "[H^1 P]^[1,2] * " --trace sat.trace)
 expect_rc(badspec 1)
 expect_match(badspec err "<formula>:1:[0-9]+: error:")
+
+# A file of several formulas over the same propositions: each is monitored, in file order.
+file(WRITE "${WORK}/two.twtl" "[H^1 P]^[1,2] * [H^0 D]^[0,2]\n# second\n[H^0 D]^[0,1] * [H^1 P]^[0,3]\n")
+twt(two monitor two.twtl --trace sat.trace --format json)
+expect_rc(two 0)
+string(JSON n LENGTH "${two_out}")
+if(NOT n EQUAL 2)
+  fail(two "expected 2 results, got ${n}")
+endif()
+expect_json_eq(two "${two_out}" 1 0 line)
+expect_json_eq(two "${two_out}" satisfied 0 verdict)
+expect_json_eq(two "${two_out}" 3 1 line)
+# D never holds in steps 0..1 of the trace P P P D.
+expect_json_eq(two "${two_out}" violated 1 verdict)

@@ -31,6 +31,21 @@ expect_match(audit out "allocation certificate: 8 robots, 4 tasks checked exactl
   "\nVALID")
 expect_no_match(audit out "INVALID")
 
+# The certificates cite static-bounds.json beside them: a copied directory still audits (run from
+# another working directory), and without static-bounds.json the static bounds are unchecked: INVALID.
+file(MAKE_DIRECTORY "${WORK}/elsewhere/sub")
+file(COPY "${D}/certificates" DESTINATION "${WORK}/elsewhere/copy")
+execute_process(COMMAND "${TWTLKIT}" audit ../copy/certificates/static-it00-ep00010.json
+  WORKING_DIRECTORY "${WORK}/elsewhere/sub" TIMEOUT 60
+  RESULT_VARIABLE copied_rc OUTPUT_VARIABLE copied_out ERROR_VARIABLE copied_err)
+set(copied_cmd "(in elsewhere/sub) twtlkit audit ../copy/certificates/static-it00-ep00010.json")
+expect_rc(copied 0)
+expect_match(copied out "\nVALID")
+file(REMOVE "${WORK}/elsewhere/copy/certificates/static-bounds.json")
+twt(nostatic audit elsewhere/copy/certificates/static-it00-ep00010.json)
+expect_rc(nostatic 1)
+expect_match(nostatic out "cannot read bound certificate .*static-bounds\\.json" "\nINVALID")
+
 # JSON: exactly the documented schema, for both runs (static, adaptive) and all 4 tasks.
 twt(json1 simulate "${case1}" --episodes 30 --iterations 3 --seed 7 --threads 1 --format json)
 expect_rc(json1 0)

@@ -74,3 +74,56 @@ expect_usage_error(malformed)
 expect_match(malformed err "malformed\\.json:[0-9]+:[0-9]+: error: malformed JSON")
 twt(missing verify no-such.json -k 1)
 expect_usage_error(missing)
+
+# An interval MDP checked by hand: in s0, action a reaches the goal with probability exactly 1/2 at
+# once (else a trap); action b moves to s1, from which the goal is reached with [0.3, 0.9].
+# Horizon 2: maxmin = max(1/2, 3/10), maxmax = max(1/2, 9/10), minmin = 3/10, minmax = min(1/2, 9/10).
+# Horizon 1: b has not reached the goal yet, so the min-controller values are 0.
+file(WRITE "${WORK}/imdp.json" [=[
+{"model_type": "imdp", "states": ["s0", "s1", "goal", "bad"], "initial": "s0", "goal": ["goal"],
+ "transitions": [
+  {"from": "s0", "action": "a", "to": "goal", "lower": "1/2", "upper": "1/2"},
+  {"from": "s0", "action": "a", "to": "bad", "lower": "1/2", "upper": "1/2"},
+  {"from": "s0", "action": "b", "to": "s1", "lower": 1, "upper": 1},
+  {"from": "s1", "action": "c", "to": "goal", "lower": "0.3", "upper": "0.9"},
+  {"from": "s1", "action": "c", "to": "bad", "lower": "0.1", "upper": "0.7"},
+  {"from": "goal", "action": "stay", "to": "goal", "lower": 1, "upper": 1},
+  {"from": "bad", "action": "stay", "to": "bad", "lower": 1, "upper": 1}
+ ]}
+]=])
+set(h1 "1/2;1/2;0;0")
+set(h2 "1/2;9/10;3/10;1/2")
+set(i 0)
+foreach(q maxmin maxmax minmin minmax)
+  twt(${q} verify imdp.json -k 1,2 -q ${q} --exact --format json)
+  expect_rc(${q} 0)
+  expect_json_eq(${q} "${${q}_out}" ${q} quantifier)
+  list(GET h1 ${i} e1)
+  list(GET h2 ${i} e2)
+  expect_json_eq(${q} "${${q}_out}" ${e1} results 0 exact)
+  expect_json_eq(${q} "${${q}_out}" ${e2} results 1 exact)
+  math(EXPR i "${i} + 1")
+endforeach()
+twt(imdp_default verify imdp.json -k 2 --format json)
+expect_rc(imdp_default 0)
+expect_json_eq(imdp_default "${imdp_default_out}" maxmin quantifier)
+twt(imdp_min verify imdp.json -k 2 -q min)
+expect_usage_error(imdp_min)
+
+# --policy-out: the maxmin policy takes a in s0 at both remaining horizons (1/2 > 3/10 and > 0);
+# refused for an idtmc and when the file exists.
+twt(policy verify imdp.json -k 2 --policy-out policy.json)
+expect_rc(policy 0)
+file(READ "${WORK}/policy.json" policy)
+json_parse(policy "${policy}")
+expect_json_eq(policy "${policy}" 2 max_horizon)
+expect_json_eq(policy "${policy}" a choices 0 actions s0)
+expect_json_eq(policy "${policy}" a choices 1 actions s0)
+expect_json_eq(policy "${policy}" c choices 0 actions s1)
+twt(policy_again verify imdp.json -k 2 --policy-out policy.json)
+expect_usage_error(policy_again)
+twt(policy_force verify imdp.json -k 2 --policy-out policy.json --force)
+expect_rc(policy_force 0)
+twt(policy_idtmc verify "${tiny}" -k 2 --policy-out p2.json)
+expect_usage_error(policy_idtmc)
+expect_match(policy_idtmc err "imdp")
