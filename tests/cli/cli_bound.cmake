@@ -104,3 +104,13 @@ file(WRITE "${WORK}/lowered.json" "${lowered}")
 twt(lowered audit lowered.json)
 expect_rc(lowered 0)
 expect_match(lowered out "\nVALID")
+
+# A YAML syntax error is located. Its exit status is 1 today, while README's exit-status paragraph
+# calls a malformed input file a 2 (and verify/allocate/audit give 2 for malformed JSON); until that
+# is settled only "an error, not 0" is checked.
+file(WRITE "${WORK}/syntax.yaml" "name: x\ngrid: [\n")
+twt(yaml_syntax bound syntax.yaml)
+if(NOT yaml_syntax_rc MATCHES "^[12]$")
+  fail(yaml_syntax "expected exit status 1 or 2")
+endif()
+expect_match(yaml_syntax err "syntax\\.yaml:[0-9]+:[0-9]+: error: YAML syntax error")

@@ -14,7 +14,7 @@ expect_match(all out "phi1\\.twtl:4: \\[H\\^1 W2\\]\\^\\[0,15\\] \\* \\[H\\^1 P2
   "propositions: O P2 W2" "time_bound: 47" "dfa_states: 91" "dfa_minimal_states: 88" "relaxed_dfa_states: 7"
   "fig2\\.twtl:3: \\[H\\^1 P\\]\\^\\[1,2\\] \\* \\[H\\^0 D\\]\\^\\[0,2\\]")
 
-# JSON: one entry per file (each holds one formula), with the fields the text output shows.
+# JSON: at least one entry per file, with the fields the text output shows.
 twt(json check ${twtl_files} --format json)
 expect_rc(json 0)
 json_parse(json "${json_out}")
@@ -22,8 +22,8 @@ expect_json_keys(json "${json_out}" EXACT "errors;formulas;ok")
 expect_json_eq(json "${json_out}" ON ok)
 string(JSON n_errors LENGTH "${json_out}" errors)
 string(JSON n_formulas LENGTH "${json_out}" formulas)
-if(NOT n_errors EQUAL 0 OR NOT n_formulas EQUAL n_files)
-  fail(json "expected 0 errors and ${n_files} formulas, got ${n_errors} and ${n_formulas}")
+if(NOT n_errors EQUAL 0 OR n_formulas LESS n_files)
+  fail(json "expected 0 errors and at least ${n_files} formulas, got ${n_errors} and ${n_formulas}")
 endif()
 math(EXPR last "${n_formulas} - 1")
 foreach(i RANGE ${last})

@@ -3,7 +3,8 @@
 include(${CMAKE_CURRENT_LIST_DIR}/cli_test_lib.cmake)
 
 set(dfa_keys "formula;kind;propositions;num_states;initial;accepting;transitions")
-# For every spec file: the normal, minimized and relaxed DFA sizes equal those `check` reports.
+# For every spec file: the normal, minimized and relaxed DFA sizes of its first formula equal those
+# `check` reports.
 file(GLOB twtl_files "${SPECS}/*.twtl")
 foreach(f ${twtl_files})
   get_filename_component(base "${f}" NAME_WE)
@@ -24,7 +25,7 @@ foreach(f ${twtl_files})
       set(key relaxed_dfa_minimal_states)
     endif()
     set(id ${base}_${variant})
-    twt(${id} dfa "${f}" ${args} --format json)
+    twt(${id} dfa "${f}" --index 1 ${args} --format json)
     expect_rc(${id} 0)
     json_parse(${id} "${${id}_out}")
     expect_json_keys(${id} "${${id}_out}" EXACT "${dfa_keys}")

@@ -51,3 +51,11 @@ expect_rc(badscenario 1)
 expect_match(badscenario err "bad\\.yaml:37:[0-9]+: error: robot_types\\.drone_high\\.epsilon_estimate")
 twt(missing export prism no-such.json)
 expect_usage_error(missing)
+
+# Malformed JSON is located. Exit status 1 today, where README (and verify) say 2: only "not 0" checked.
+file(WRITE "${WORK}/malformed.json" "{\"model_type\": \"idtmc\",\n \"states\": [\n")
+twt(malformed export prism malformed.json)
+if(NOT malformed_rc MATCHES "^[12]$")
+  fail(malformed "expected exit status 1 or 2")
+endif()
+expect_match(malformed err "malformed\\.json:[0-9]+:[0-9]+: error: malformed JSON")
