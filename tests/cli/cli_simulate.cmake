@@ -31,6 +31,17 @@ expect_match(audit out "allocation certificate: 8 robots, 4 tasks checked exactl
   "\nVALID")
 expect_no_match(audit out "INVALID")
 
+# Later in a run the adaptive bounds take over some robot x task pairs (7 of 32 at episode 250 with
+# seed 1); audit re-derives each from its counts.
+twt(adaptive simulate "${case1}" --episodes 251 --iterations 1 --bounds adaptive --out adaptive
+  --certificates every=250)
+expect_rc(adaptive 0)
+expect_files("${WORK}/adaptive/certificates"
+  "static-bounds.json;adaptive-it00-ep00000.json;adaptive-it00-ep00250.json")
+twt(adaptive_audit audit adaptive/certificates/adaptive-it00-ep00250.json)
+expect_rc(adaptive_audit 0)
+expect_match(adaptive_audit out "[1-9][0-9]* adaptive and [1-9][0-9]* static provenances" "\nVALID")
+
 # The certificates cite static-bounds.json beside them: a copied directory still audits (run from
 # another working directory), and without static-bounds.json the static bounds are unchecked: INVALID.
 file(MAKE_DIRECTORY "${WORK}/elsewhere/sub")
