@@ -43,11 +43,17 @@ int run_export_prism(const ExportArgs& a) {
     return 2;
   }
   std::string prism;
-  if (ends_with(a.input, ".json")) {
+  // A model file is JSON (*.json; on stdin: text starting with '{'), anything else a YAML scenario.
+  const auto first = text->find_first_not_of(" \t\r\n");
+  const bool json_model = a.input == "-" ? first != std::string::npos && (*text)[first] == '{'
+                                         : ends_with(a.input, ".json");
+  if (json_model) {
     auto read = verify::read_model_json(*text, a.input);
     if (!read.file) {
       std::cerr << logic::render(read.diagnostics);
-      return 1;
+      const bool syntax = !read.diagnostics.empty() &&
+                          read.diagnostics[0].message.rfind("malformed JSON", 0) == 0;
+      return syntax ? 2 : 1;  // as `verify`: not JSON at all is a malformed file
     }
     const auto& f = *read.file;
     const auto q = f.model.type() == verify::ModelType::Imdp ? verify::Quantifier::MaxMin : verify::Quantifier::Min;

@@ -1,5 +1,6 @@
 #include "io.hpp"
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,13 @@ namespace twtlkit::cli {
 
 std::optional<std::string> read_text(const std::string& path, std::string& error) {
   if (path == "-") {
+    // Standard input can be read once; a second '-' (e.g. `monitor - --trace -`) would silently
+    // read nothing, so it is a usage error instead.
+    static std::atomic<bool> stdin_taken{false};
+    if (stdin_taken.exchange(true)) {
+      error = "standard input ('-') can be read only once per command";
+      return std::nullopt;
+    }
     std::ostringstream buffer;
     buffer << std::cin.rdbuf();
     return buffer.str();

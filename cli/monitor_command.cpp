@@ -3,6 +3,7 @@
 // temporal relaxation τ (its max and the lateness of each window).
 // Exit: 0 the monitor ran (whatever the verdict), 1 a specification error, 2 usage error or a
 // malformed trace.
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -82,15 +83,27 @@ int run_monitor(const MonitorCommandOptions& options) {
   }
   const std::string trace_name = options.trace == "-" ? "<stdin>" : options.trace;
 
+  // One trace for every formula of the file: it may name any proposition that some formula uses
+  // (a name no formula uses is still an error: most likely a typo).
+  std::vector<std::string> props;
+  for (const Entry& e : entries)
+    for (const std::string& p : logic::propositions(*e.formula)) props.push_back(p);
+  std::sort(props.begin(), props.end());
+  props.erase(std::unique(props.begin(), props.end()), props.end());
+  if (props.size() > 32) {
+    std::cerr << "twtlkit monitor: the formulas use " << props.size()
+              << " propositions together; a trace can name at most 32 (monitor fewer formulas at once)\n";
+    return 2;
+  }
+  const logic::TraceResult trace = logic::parse_trace(*trace_text, trace_name, props);
+  if (!trace.diagnostics.empty()) {
+    std::cerr << logic::render(trace.diagnostics);
+    return 2;
+  }
+
   nlohmann::json results = nlohmann::json::array();
   for (const Entry& e : entries) {
     const logic::Formula& f = *e.formula;
-    const auto props = logic::propositions(f);
-    const logic::TraceResult trace = logic::parse_trace(*trace_text, trace_name, props);
-    if (!trace.diagnostics.empty()) {
-      std::cerr << logic::render(trace.diagnostics);
-      return 2;
-    }
     const logic::MonitorResult m = logic::monitor(f, props, trace.word);
     const auto relaxation = logic::temporal_relaxation(f, props, trace.word);
     const auto windows = logic::windows(f);
@@ -99,7 +112,7 @@ int run_monitor(const MonitorCommandOptions& options) {
       j["file"] = e.file;
       j["line"] = e.line;
       j["formula"] = logic::to_string(f);
-      j["propositions"] = props;
+      j["propositions"] = logic::propositions(f);
       j["steps"] = trace.word.size();
       j["verdict"] = verdict_word(m.verdict);
       j["decided_at"] = m.decided_at ? nlohmann::json(*m.decided_at) : nlohmann::json(nullptr);

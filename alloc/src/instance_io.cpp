@@ -110,10 +110,15 @@ JsonParse parse_json_exact(std::string_view text) {
     out.error = "duplicate key \"" + sax.duplicate_key_ + "\"";
   } else {
     out.error = sax.error_.empty() ? std::string("malformed JSON") : sax.error_;
+    // nlohmann's text repeats the position ("[json.exception.parse_error.101] parse error at line 3,
+    // column 1: ..."); the diagnostic has its own.
+    if (const auto colon = out.error.find(": "); out.error.rfind("[json.exception", 0) == 0 && colon != std::string::npos)
+      out.error = out.error.substr(colon + 2);
   }
-  pos = std::min(pos, text.size());
+  // The error is at the last character read; at the end of the input, just after it.
+  const std::size_t upto = pos >= text.size() ? text.size() : (pos == 0 ? 0 : pos - 1);
   std::uint32_t line = 1, col = 1;
-  for (std::size_t i = 0; i + 1 < pos && i < text.size(); ++i) {
+  for (std::size_t i = 0; i < upto; ++i) {
     if (text[i] == '\n') {
       ++line;
       col = 1;
