@@ -59,3 +59,12 @@ if(NOT malformed_rc MATCHES "^[12]$")
   fail(malformed "expected exit status 1 or 2")
 endif()
 expect_match(malformed err "malformed\\.json:[0-9]+:[0-9]+: error: malformed JSON")
+
+# A JSON model also comes from stdin (text starting with '{'); malformed JSON exits 2 as in verify.
+twt(stdin_model INPUT "${SPECS}/tiny.idtmc.json" export prism -)
+expect_rc(stdin_model 0)
+expect_match(stdin_model out "dtmc|mdp")
+file(WRITE "${WORK}/broken.json" "{\"a\": 1,\n")
+twt(broken export prism broken.json)
+expect_rc(broken 2)
+expect_match(broken err "broken.json:2:1")

@@ -72,3 +72,23 @@ expect_json_eq(two "${two_out}" satisfied 0 verdict)
 expect_json_eq(two "${two_out}" 3 1 line)
 # D never holds in steps 0..1 of the trace P P P D.
 expect_json_eq(two "${two_out}" violated 1 verdict)
+
+# One trace for all formulas of a file: it may name any proposition some formula uses, and each
+# formula is judged on its own (H^0 D is violated at step 0 by a trace starting with P).
+file(WRITE "${WORK}/mixed.twtl" "[H^1 P]^[1,2]\nH^0 D\n")
+file(WRITE "${WORK}/mixed.trace" "P\nP\nP\nD\n")
+twt(mixed monitor mixed.twtl --trace mixed.trace --format json)
+expect_rc(mixed 0)
+expect_json_eq(mixed "${mixed_out}" satisfied 0 verdict)
+expect_json_eq(mixed "${mixed_out}" violated 1 verdict)
+expect_json_eq(mixed "${mixed_out}" 0 1 decided_at)
+# A name no formula uses is still an error, located in the trace.
+file(WRITE "${WORK}/typo.trace" "P\nQ\n")
+twt(typo monitor mixed.twtl --trace typo.trace)
+expect_rc(typo 2)
+expect_match(typo err "typo.trace:2:1")
+
+# Standard input named twice is a usage error, not a silently empty second read.
+twt(twice INPUT "${SPECS}/fig2.twtl" monitor - --trace -)
+expect_rc(twice 2)
+expect_match(twice err "only once")
