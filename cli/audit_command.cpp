@@ -106,7 +106,9 @@ int audit_bound(const std::string& text, const std::string& format, const std::s
       std::cout << "  " << (c.holds ? "ok  " : "FAIL") << "  ";
       if (!c.robot.empty() || !c.task.empty()) std::cout << c.robot << " / " << c.task << "  ";
       std::cout << c.initial << "  K=" << c.horizon << "  claimed " << verify::exact_to_decimal(c.claimed, 9)
-                << " <= exact " << c.quantifier << " " << verify::exact_to_decimal(c.exact, 9) << "\n";
+                << (c.holds ? " <= " : " > ") << "exact " << c.quantifier << " "
+                << verify::exact_to_decimal(c.exact, 9) << (c.holds ? "" : "  (a lower bound may not exceed it)")
+                << "\n";
     }
     for (const auto& f : r.findings) std::cout << "violation: " << f << "\n";
     std::cout << "note: " << provenance << "\n";

@@ -118,7 +118,9 @@ void register_export(CLI::App& app, Context& context) {
   prism->add_option("--robot", args->robot, "robot id (scenario input; default: the first)");
   prism->add_option("--task", args->task, "task name (scenario input; default: the first)");
   prism->add_option("--policy", args->policy, "pi-eps (dtmc, default) or robust-optimal (mdp)");
-  prism->add_option("--horizon", args->horizon, "K for the property comment (default: T)");
+  prism->add_option("--horizon", args->horizon,
+                    "K for the property comment (default: the scenario's episode length T; 0 for a model file, "
+                    "which has none)");
   prism->add_option("--output,-o", args->output, "output file (default '-' = stdout)");
   prism->add_flag("--force", args->force, "overwrite an existing output file");
   prism->callback([args, &context] { context.exit_code = run_export_prism(*args); });
