@@ -307,11 +307,21 @@ std::string case_one_summary(const CaseOneResult& result) {
                        bound_kind_name(run.bounds), run.reward_per_episode_mean,
                        run.allocation_seconds_mean * 1e3, run.allocation_cpu_seconds_mean * 1e3,
                        run.fallbacks);
-    for (const TaskRate& t : run.tasks)
+    for (const TaskRate& t : run.tasks) {
+      // A rate below P_k is expected now and then (the allocation makes (4) tight); say by how many
+      // standard errors of the pooled rate (n = episodes × iterations Bernoulli trials at P_k).
+      std::string below;
+      if (t.rate_mean < t.threshold) {
+        const double n = static_cast<double>(result.episodes * result.iterations);
+        const double se = std::sqrt(t.threshold * (1.0 - t.threshold) / std::max(1.0, n));
+        const double z = se > 0 ? (t.threshold - t.rate_mean) / se : 0.0;
+        below = fmt::format("  below P_k by {:.1f} s.e.{}", z,
+                            z > 3.0 ? " (SIGNIFICANT)" : " (within sampling noise)");
+      }
       out += fmt::format("  {:<8} P_k={:.2f}  rate {:.4f} ± {:.4f} (min {:.4f}){}  first {}: {:.4f} ± {:.4f}\n",
-                         t.name, t.threshold, t.rate_mean, t.rate_std, t.min_rate,
-                         t.rate_mean >= t.threshold ? "" : "  BELOW THRESHOLD",
+                         t.name, t.threshold, t.rate_mean, t.rate_std, t.min_rate, below,
                          result.early_episodes, t.early_mean, t.early_std);
+    }
     if (!run.shares.empty()) {
       const auto& first = run.shares.front();
       const auto& last = run.shares.back();
