@@ -131,6 +131,10 @@ int run_bound(const BoundArgs& a) {
   }
   const auto horizon = static_cast<std::uint32_t>(sc.episode_length);
   // Refuse an output that could not be written before computing, not after (written at the end).
+  if (a.cert == "-") {  // the report itself goes to standard output
+    std::cerr << "twtlkit bound: --cert - would mix the certificate into the report on standard output; give a file name\n";
+    return 2;
+  }
   if (!a.cert.empty() && !check_writable(a.cert, a.force, error)) {
     std::cerr << "twtlkit bound: " << error << "\n";
     return 2;

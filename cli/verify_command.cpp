@@ -113,6 +113,11 @@ int run_verify(const VerifyArgs& a) {
     return 2;
   }
   for (const std::string* out : {&a.cert, &a.policy_out})
+    if (*out == "-") {  // the report itself goes to standard output
+      std::cerr << "twtlkit verify: '-' would mix a file into the report on standard output; give a file name\n";
+      return 2;
+    }
+  for (const std::string* out : {&a.cert, &a.policy_out})
     if (!out->empty() && !check_writable(*out, a.force, error)) {
       std::cerr << "twtlkit verify: " << error << "\n";
       return 2;
