@@ -149,6 +149,35 @@ TEST(LocalSolvers, InteriorPointIsReentrantAndDeterministic) {
   }
 }
 
+TEST(LocalSolvers, NearlyInfeasibleInstancesAreSolvedOrProvenInfeasible) {
+  // Thresholds at 99 % of each task's all-robot reach: phase 1 ends close to the boundary. Every
+  // answer must be exactly verified or a proof of infeasibility, and the own solver (not a fallback)
+  // must answer most of the feasible ones.
+  int feasible = 0, own = 0, infeasible = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    RandomInstanceOptions o;
+    o.robots = 2 + seed % 12;
+    o.tasks = 1 + seed % 4;
+    o.seed = 4200 + seed;
+    o.l_lo = 0.05;
+    o.l_hi = 1.0;
+    const auto p = tighten_thresholds(random_instance(o), 0.99);
+    const auto r = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
+    if (r.status == SolveStatus::Infeasible) {
+      ++infeasible;
+      continue;
+    }
+    ASSERT_TRUE(found(r)) << p.name << ": " << r.message;
+    ++feasible;
+    own += r.message.rfind("interior point", 0) == 0;
+  }
+  std::printf("nearly infeasible: %d feasible (%d answered by the own solver), %d proven infeasible\n", feasible,
+              own, infeasible);
+  EXPECT_EQ(feasible + infeasible, 40);
+  EXPECT_GE(feasible, 10);
+  EXPECT_GE(own, feasible * 9 / 10);
+}
+
 AllocationProblem many_tasks(std::size_t k_count, std::size_t vacuous) {
   RandomInstanceOptions o;
   o.robots = 70;
