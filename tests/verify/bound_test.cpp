@@ -18,28 +18,14 @@
 #include "twtlkit/verify/exact_reachability.hpp"
 #include "twtlkit/verify/sha256.hpp"
 #include "twtlkit/verify/static_bound.hpp"
+#include "tiny_world.hpp"
 
 using namespace twtlkit;
 
 namespace {
 
-// A 4×4 world: start A (0,0), goal region B (3,3), a wall cell; ε = 0.1, ε_i = 0.2.
-const char* kWorld = R"(name: tiny
-grid:
-  - "A . . ."
-  - ". # . ."
-  - ". . . ."
-  - ". . . B"
-regions:
-  A: {code: A}
-  B: {code: B}
-robot_types:
-  bot: {mobility: ground, epsilon: 0.1, epsilon_estimate: 0.2}
-robots:
-  - {id: r1, type: bot, start: A}
-tasks:
-  - {name: reachB, formula: "[H^1 B]^[0,6]", threshold: 0.5}
-)";
+// The tiny 4×4 world with one robot (tiny_world.hpp).
+const std::string kWorld = test::tiny_world(1);
 
 struct Pipeline {
   mdp::Scenario sc;
@@ -50,7 +36,7 @@ struct Pipeline {
   mdp::MdpState start;
 };
 
-Pipeline make_pipeline(const char* yaml) {
+Pipeline make_pipeline(const std::string& yaml) {
   auto read = mdp::read_scenario(yaml, "tiny.yaml");
   if (!read.scenario) throw std::runtime_error(logic::render(read.diagnostics));
   mdp::Scenario sc = std::move(*read.scenario);

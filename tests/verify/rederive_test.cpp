@@ -20,33 +20,15 @@
 #include "twtlkit/verify/model_json.hpp"
 #include "twtlkit/verify/sha256.hpp"
 #include "twtlkit/verify/static_bound.hpp"
+#include "tiny_world.hpp"
 
 using namespace twtlkit;
 
 namespace {
 
-// A 4×4 world: start A (0,0), goal B (3,3), a wall; two robots of one type (their entries share
-// a model through model_ref), ε_i = 0.2. The horizon is substituted (1, 2, 6).
-std::string world(int horizon) {
-  return R"(name: tiny
-grid:
-  - "A . . ."
-  - ". # . ."
-  - ". . . ."
-  - ". . . B"
-regions:
-  A: {code: A}
-  B: {code: B}
-robot_types:
-  bot: {mobility: ground, epsilon: 0.1, epsilon_estimate: 0.2}
-robots:
-  - {id: r1, type: bot, start: A}
-  - {id: r2, type: bot, start: A}
-tasks:
-  - {name: reachB, formula: "[H^1 B]^[0,6]", threshold: 0.5}
-episode_length: )" +
-         std::to_string(horizon) + "\n";
-}
+// The tiny 4×4 world (tiny_world.hpp) with two robots of one type (their entries share a model
+// through model_ref) and the horizon substituted (1, 2, 6).
+std::string world(int horizon) { return test::tiny_world(2, horizon); }
 
 // Builds a certificate for every robot of the scenario × its only task, both policies, as the
 // bound command does (bound_product, static_lower_bound, one model per identical knowledge).
