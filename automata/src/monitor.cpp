@@ -79,13 +79,13 @@ std::uint32_t OnlineMonitor::build(const logic::Formula& f,
           // phases; nested binary nodes would carry every earlier phase's states at each level
           // (quadratic in k).
           nd.kind = Kind::Concat;
-          std::vector<const logic::Formula*> todo{&f};
-          while (!todo.empty()) {
-            const logic::Formula* g = todo.back();
-            todo.pop_back();
+          std::vector<const logic::Formula*> pending{&f};
+          while (!pending.empty()) {
+            const logic::Formula* g = pending.back();
+            pending.pop_back();
             if (const auto* cat = std::get_if<logic::Concatenation>(&g->node)) {
-              todo.push_back(cat->second.get());
-              todo.push_back(cat->first.get());
+              pending.push_back(cat->second.get());
+              pending.push_back(cat->first.get());
             } else {
               nd.parts.push_back(build(*g, propositions, depth + 1));
             }

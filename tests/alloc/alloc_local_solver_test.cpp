@@ -70,13 +70,7 @@ TEST(LocalSolvers, ReachTheGlobalOptimumAsOftenAsIpopt) {
   int instances = 0, own_hits = 0, ipopt_hits = 0, own_fallbacks = 0;
   double own_loss = 0.0, ipopt_loss = 0.0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
-    RandomInstanceOptions o;
-    o.robots = 2 + seed % 6;
-    o.tasks = 1 + seed % 4;
-    o.seed = 9000 + seed;
-    o.l_lo = 0.2;
-    o.l_hi = 0.99;
-    const auto p = random_instance(o);
+    const auto p = random_instance({.robots = 2 + seed % 6, .tasks = 1 + seed % 4, .l_lo = 0.2, .l_hi = 0.99, .seed = 9000 + seed});
     SolveOptions g = stochastic(LocalSolver::Ipopt);
     g.mode = Mode::Global;
     g.gap = 1e-7;
@@ -155,13 +149,9 @@ TEST(LocalSolvers, NearlyInfeasibleInstancesAreSolvedOrProvenInfeasible) {
   // must answer most of the feasible ones.
   int feasible = 0, own = 0, infeasible = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    RandomInstanceOptions o;
-    o.robots = 2 + seed % 12;
-    o.tasks = 1 + seed % 4;
-    o.seed = 4200 + seed;
-    o.l_lo = 0.05;
-    o.l_hi = 1.0;
-    const auto p = tighten_thresholds(random_instance(o), 0.99);
+    const auto p = tighten_thresholds(
+        random_instance({.robots = 2 + seed % 12, .tasks = 1 + seed % 4, .l_lo = 0.05, .l_hi = 1.0, .seed = 4200 + seed}),
+        0.99);
     const auto r = solve_allocation(p, stochastic(LocalSolver::InteriorPoint));
     if (r.status == SolveStatus::Infeasible) {
       ++infeasible;
@@ -179,13 +169,7 @@ TEST(LocalSolvers, NearlyInfeasibleInstancesAreSolvedOrProvenInfeasible) {
 }
 
 AllocationProblem many_tasks(std::size_t k_count, std::size_t vacuous) {
-  RandomInstanceOptions o;
-  o.robots = 70;
-  o.tasks = k_count;
-  o.seed = 3;
-  o.t_lo = 0.05;
-  o.t_hi = 0.1;
-  AllocationProblem p = random_instance(o);
+  AllocationProblem p = random_instance({.robots = 70, .tasks = k_count, .t_lo = 0.05, .t_hi = 0.1, .seed = 3});
   for (std::size_t k = 0; k < vacuous; ++k) p.tasks[k].threshold = ExactValue{0.0, "0"};
   return p;
 }
