@@ -95,9 +95,21 @@ struct Evaluation {
   bool finite = true;
 };
 
-void evaluate(const AllocationProblem& p, const Structure& st, const std::vector<double>& x, Evaluation& e) {
+/// g_r(x) only (line search trials).
+void constraint_values(const AllocationProblem& p, const Structure& st, const std::vector<double>& x,
+                       std::vector<double>& g) {
+  g.assign(st.rows(), 0.0);
+  for (std::size_t r = 0; r < st.rows(); ++r) {
+    const std::size_t k = st.task[r];
+    for (std::size_t i = 0; i < st.n; ++i)
+      if (p.l(i, k) > 0) g[r] += log_term_value(x[i * st.cols + k], p.l(i, k));
+  }
+}
+
+/// The derivatives of e at x, with e.g already holding g(x) (the accepted trial computed it).
+void complete_evaluation(const AllocationProblem& p, const Structure& st, const std::vector<double>& x,
+                         Evaluation& e) {
   const std::size_t rows = st.rows(), n = st.n;
-  e.g.assign(rows, 0.0);
   e.d1.assign(rows * n, 0.0);
   e.d2.assign(rows * n, 0.0);
   e.finite = true;
@@ -106,8 +118,7 @@ void evaluate(const AllocationProblem& p, const Structure& st, const std::vector
     for (std::size_t i = 0; i < n; ++i) {
       const double l = p.l(i, k);
       if (l <= 0) continue;
-      const LogTerm t = log_term(x[i * st.cols + k], l);
-      e.g[r] += t.value;
+      const LogTermSlope t = log_term_slope(x[i * st.cols + k], l);
       e.d1[r * n + i] = t.d1;
       e.d2[r * n + i] = t.d2;
     }
@@ -115,15 +126,9 @@ void evaluate(const AllocationProblem& p, const Structure& st, const std::vector
   }
 }
 
-/// g_r(x) only (line search trials).
-void constraint_values(const AllocationProblem& p, const Structure& st, const std::vector<double>& x,
-                       std::vector<double>& g) {
-  g.assign(st.rows(), 0.0);
-  for (std::size_t r = 0; r < st.rows(); ++r) {
-    const std::size_t k = st.task[r];
-    for (std::size_t i = 0; i < st.n; ++i)
-      if (p.l(i, k) > 0) g[r] += log_term(x[i * st.cols + k], p.l(i, k)).value;
-  }
+void evaluate(const AllocationProblem& p, const Structure& st, const std::vector<double>& x, Evaluation& e) {
+  constraint_values(p, st, x, e.g);
+  complete_evaluation(p, st, x, e);
 }
 
 /// Largest α ∈ (0, 1] with v + α·dv ≥ (1 − τ)·v componentwise.
@@ -459,7 +464,8 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
     for (std::size_t r = 0; r < rows; ++r)
       lambda[r] = std::clamp(lambda[r] + alpha_dual * dl[r], mu / (1e10 * s[r]), 1e10 * mu / s[r]);
     if (tau_on()) z_tau = std::clamp(z_tau + alpha_dual * dz_tau, mu / (1e10 * (tau - tau_lo_)), 1e10 * mu / (tau - tau_lo_));
-    evaluate(p_, st_, x, ev);
+    ev.g.swap(g_trial);  // g at the accepted trial point, which x now is
+    complete_evaluation(p_, st_, x, ev);
     if (!ev.finite) {
       res.status = "non-finite constraint value";
       return res;
@@ -507,7 +513,7 @@ LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::v
   for (std::size_t r = 0; r < st.rows(); ++r) {
     double best = 0.0;
     for (std::size_t i = 0; i < st.n; ++i)
-      if (problem.l(i, st.task[r]) > 0) best += log_term(1.0, problem.l(i, st.task[r])).value;
+      if (problem.l(i, st.task[r]) > 0) best += log_term_value(1.0, problem.l(i, st.task[r]));
     if (!(best < st.rhs[r])) {
       out.status = "task " + std::to_string(st.task[r]) + " cannot be met in the floating-point model";
       return out;

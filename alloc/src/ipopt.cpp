@@ -21,13 +21,6 @@
 
 namespace twtlkit::alloc::detail {
 
-LogTerm log_term(double x, double l) {
-  const double u = 1.0 - x * l;
-  if (u >= kLogFloor) return {std::log(u), -l / u, -(l * l) / (u * u)};
-  // Tangent at u = kLogFloor: log(f) + (u − f)/f.
-  return {std::log(kLogFloor) + (u - kLogFloor) / kLogFloor, -l / kLogFloor, 0.0};
-}
-
 namespace {
 
 std::mutex& ipopt_mutex() {
@@ -112,7 +105,7 @@ class AllocationTnlp final : public Ipopt::TNLP {
       g[i] = s;
     }
     for (std::size_t r = 0; r < rows_.size(); ++r) g[n_ + r] = 0.0;
-    for (const auto& [r, i] : task_entries_) g[n_ + r] += log_term(x[i * cols_ + rows_[r]], p_.l(i, rows_[r])).value;
+    for (const auto& [r, i] : task_entries_) g[n_ + r] += log_term_value(x[i * cols_ + rows_[r]], p_.l(i, rows_[r]));
     return true;
   }
 
@@ -133,7 +126,7 @@ class AllocationTnlp final : public Ipopt::TNLP {
     }
     std::size_t e = n_ * cols_;
     std::fill(values, values + e, 1.0);
-    for (const auto& [r, i] : task_entries_) values[e++] = log_term(x[i * cols_ + rows_[r]], p_.l(i, rows_[r])).d1;
+    for (const auto& [r, i] : task_entries_) values[e++] = log_term_slope(x[i * cols_ + rows_[r]], p_.l(i, rows_[r])).d1;
     return true;
   }
 
@@ -149,7 +142,7 @@ class AllocationTnlp final : public Ipopt::TNLP {
     }
     std::size_t e = 0;
     for (const auto& [r, i] : task_entries_)
-      values[e++] = lambda[n_ + r] * log_term(x[i * cols_ + rows_[r]], p_.l(i, rows_[r])).d2;
+      values[e++] = lambda[n_ + r] * log_term_slope(x[i * cols_ + rows_[r]], p_.l(i, rows_[r])).d2;
     return true;
   }
 

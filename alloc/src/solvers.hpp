@@ -1,5 +1,6 @@
 #pragma once
 // Private interfaces between solve.cpp and the solver back ends (one heavy header each, in its own .cpp).
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,11 +13,22 @@ namespace twtlkit::alloc::detail {
 /// log and the constraint stays conservative); this keeps L = 1 finite.
 inline constexpr double kLogFloor = 1e-10;
 
-/// h(x) = log(1 − x·L) for 1 − xL ≥ kLogFloor, tangent continuation below; h' and h''.
-struct LogTerm {
-  double value, d1, d2;
+/// h(x) = log(1 − x·L) for 1 − xL ≥ kLogFloor, tangent continuation below (log(f) + (u − f)/f at
+/// u = 1 − xL, f = kLogFloor), and h', h''. Inline: the solvers' inner loops call them per variable.
+struct LogTermSlope {
+  double d1, d2;
 };
-[[nodiscard]] LogTerm log_term(double x, double l);
+[[nodiscard]] inline double log_term_value(double x, double l) {
+  const double u = 1.0 - x * l;
+  return u >= kLogFloor ? std::log(u) : std::log(kLogFloor) + (u - kLogFloor) / kLogFloor;
+}
+/// h' and h'' without the logarithm (for derivatives at a point whose h is already known).
+[[nodiscard]] inline LogTermSlope log_term_slope(double x, double l) {
+  const double u = 1.0 - x * l;
+  if (u >= kLogFloor) return {-l / u, -(l * l) / (u * u)};
+  return {-l / kLogFloor, 0.0};
+}
+
 
 /// Result of a local solve (Ipopt or the own interior-point method).
 struct LocalOutcome {
