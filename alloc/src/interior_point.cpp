@@ -154,6 +154,7 @@ class BarrierRun {
   struct Result {
     bool converged = false;
     bool feasible_found = false;  ///< phase 1: reached τ < −margin
+    bool out_of_time = false;
     std::string status;
     int iterations = 0;
   };
@@ -230,7 +231,7 @@ class BarrierRun {
   // Workspace of the condensed system and the line search (kept across iterations: no reallocation).
   std::vector<double> rt_, d_, a_, u_, e_diag_, x_trial_, g_trial_, s_trial_;
   SmallMatrix schur_;
-  Eigen::MatrixXd b_mat_;
+  Eigen::MatrixXd b_mat_, b_over_a_;
   SmallVector rhs_l_, jacobi_;
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig_;
 };
@@ -286,6 +287,7 @@ bool BarrierRun::start(const std::vector<double>& x, double mu, Result& res) {
   x_trial_.resize(vars);
   schur_.resize(static_cast<Index>(rows), static_cast<Index>(rows));
   b_mat_.resize(static_cast<Index>(n), static_cast<Index>(rows));
+  b_over_a_.resize(static_cast<Index>(n), static_cast<Index>(rows));
   rhs_l_.resize(static_cast<Index>(rows));
   jacobi_.resize(static_cast<Index>(rows));
   return true;
@@ -357,19 +359,20 @@ bool BarrierRun::newton_direction(const std::vector<double>& x, double mu, Resul
     if (!singular) {
       // B[i][r] = J_{r,i} / D_{i,k_r};  S = diag(G + E) + 11ᵀ/D_τ − Bᵀ diag(1/a) B.
       for (std::size_t r = 0; r < rows; ++r)
-        for (std::size_t i = 0; i < n; ++i)
-          b_mat_(static_cast<Index>(i), static_cast<Index>(r)) = ev.d1[r * n + i] / d_[i * cols + st_.task[r]];
-      for (std::size_t r = 0; r < rows; ++r)
-        for (std::size_t q = 0; q <= r; ++q) {
-          double sum = tau_on() ? 1.0 / d_tau : 0.0;
-          for (std::size_t i = 0; i < n; ++i)
-            sum -= b_mat_(static_cast<Index>(i), static_cast<Index>(r)) * b_mat_(static_cast<Index>(i), static_cast<Index>(q)) / a_[i];
-          if (q == r) {
-            for (std::size_t i = 0; i < n; ++i) sum += ev.d1[r * n + i] * b_mat_(static_cast<Index>(i), static_cast<Index>(r));
-            sum += e_diag_[r];
-          }
-          schur_(static_cast<Index>(r), static_cast<Index>(q)) = schur_(static_cast<Index>(q), static_cast<Index>(r)) = sum;
+        for (std::size_t i = 0; i < n; ++i) {
+          const double b = ev.d1[r * n + i] / d_[i * cols + st_.task[r]];
+          b_mat_(static_cast<Index>(i), static_cast<Index>(r)) = b;
+          b_over_a_(static_cast<Index>(i), static_cast<Index>(r)) = b / a_[i];
         }
+      // −Bᵀ diag(1/a) B as one matrix product (blocked and vectorized by Eigen): at N = 10,000,
+      // K = 50 this is the O(N·K²) part of an iteration.
+      if (rows > 0) schur_.noalias() = -(b_mat_.transpose() * b_over_a_);
+      for (std::size_t r = 0; r < rows; ++r) {
+        double diagonal = e_diag_[r];
+        for (std::size_t i = 0; i < n; ++i) diagonal += ev.d1[r * n + i] * b_mat_(static_cast<Index>(i), static_cast<Index>(r));
+        schur_(static_cast<Index>(r), static_cast<Index>(r)) += diagonal;
+      }
+      if (tau_on()) schur_.array() += 1.0 / d_tau;
       // Symmetric diagonal scaling (a congruence: inertia unchanged) before the eigen-decomposition:
       // an inactive row's E = s/λ can be 1e14 near the end while an active row's eigenvalue is 1e-8,
       // and an unscaled cutoff would call the latter singular.
@@ -403,7 +406,7 @@ bool BarrierRun::newton_direction(const std::vector<double>& x, double mu, Resul
           double w = mu / lambda_[r] - s_[r];
           for (std::size_t i = 0; i < n; ++i) w -= b_mat_(static_cast<Index>(i), static_cast<Index>(r)) * rt_[i * cols + st_.task[r]];
           if (tau_on()) w += rt_tau / d_tau;  // J's τ column is −1
-          for (std::size_t i = 0; i < n; ++i) w -= b_mat_(static_cast<Index>(i), static_cast<Index>(r)) * u_[i] / a_[i];
+          for (std::size_t i = 0; i < n; ++i) w -= b_over_a_(static_cast<Index>(i), static_cast<Index>(r)) * u_[i];
           rhs_l_(static_cast<Index>(r)) = w;
         }
         if (rows > 0) {
@@ -412,11 +415,11 @@ bool BarrierRun::newton_direction(const std::vector<double>& x, double mu, Resul
               (eig_.eigenvectors() * (eig_.eigenvalues().cwiseInverse().asDiagonal() * (eig_.eigenvectors().transpose() * scaled_rhs)));
           for (std::size_t r = 0; r < rows; ++r) dl_[r] = sol(static_cast<Index>(r));
         }
-        for (std::size_t i = 0; i < n; ++i) {
-          double sum = u_[i];
-          for (std::size_t r = 0; r < rows; ++r) sum -= b_mat_(static_cast<Index>(i), static_cast<Index>(r)) * dl_[r];
-          dy_[i] = sum / a_[i];
-        }
+        // dy = (u − B·dλ) / a, column by column (B is column-major).
+        for (std::size_t i = 0; i < n; ++i) dy_[i] = u_[i];
+        for (std::size_t r = 0; r < rows; ++r)
+          for (std::size_t i = 0; i < n; ++i) dy_[i] -= b_mat_(static_cast<Index>(i), static_cast<Index>(r)) * dl_[r];
+        for (std::size_t i = 0; i < n; ++i) dy_[i] /= a_[i];
         for (std::size_t j = 0; j < vars; ++j) dx_[j] = rt_[j] + dy_[j / cols];
         for (std::size_t r = 0; r < rows; ++r)
           for (std::size_t i = 0; i < n; ++i) dx_[i * cols + st_.task[r]] += ev.d1[r * n + i] * dl_[r];
@@ -527,6 +530,11 @@ BarrierRun::Result BarrierRun::run(std::vector<double>& x, double mu, int max_it
       res.status = "iteration limit";
       return res;
     }
+    if (std::chrono::steady_clock::now() > o_.deadline) {
+      res.status = "time limit";
+      res.out_of_time = true;
+      return res;
+    }
     while (mu > o_.tol / 10.0 && kkt_error(x, mu) <= 10.0 * mu)
       mu = std::max(o_.tol / 10.0, std::min(0.2 * mu, std::pow(mu, 1.5)));
     const double frac = std::max(0.99, 1.0 - mu);
@@ -599,6 +607,7 @@ LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::v
     for (std::size_t r = 0; r < st.rows(); ++r) feasible = feasible && st.rhs[r] - g[r] > 0;
     if (!r1.feasible_found && !feasible) {
       out.status = "phase 1: " + r1.status;
+      out.out_of_time = r1.out_of_time;
       out.x = x;
       return out;
     }
@@ -608,6 +617,7 @@ LocalOutcome interior_point_solve(const AllocationProblem& problem, const std::v
   const auto r2 = phase2.run(x, mu, std::max(0, iterations_left));
   out.iterations += r2.iterations;
   out.converged = r2.converged;
+  out.out_of_time = r2.out_of_time;
   out.status = r2.status;
   out.x = x;
   out.objective = 0.0;

@@ -190,15 +190,20 @@ std::optional<Allocation> round_and_repair(const AllocationProblem& p, LazyExact
     }
     a.at(i, k_count) = 1.0 - sum;
   }
-  std::vector<Q> column(n);
   std::vector<double> float_column(n);
-  for (std::size_t k = 0; k < k_count; ++k) {
+  std::vector<Q> column(n);
+  // (4) for task k at the current point: the O(N) interval filter, and exact rationals only when it
+  // cannot decide (at N = 10,000 one exact product costs milliseconds, the filter microseconds).
+  const auto satisfied = [&](std::size_t k) {
     for (std::size_t i = 0; i < n; ++i) float_column[i] = a.at(i, k);
-    if (filter_task_margin(p, k, float_column).sign == MarginFilter::Sign::NonNegative) continue;
+    const auto sign = filter_task_margin(p, k, float_column).sign;
+    if (sign != MarginFilter::Sign::Unknown) return sign == MarginFilter::Sign::NonNegative;
     for (std::size_t i = 0; i < n; ++i) column[i] = Q(a.at(i, k));
-    Q margin = exact_task_margin(exact.get().l[k], column, exact.get().threshold[k]);
+    return exact_task_margin(exact.get().l[k], column, exact.get().threshold[k]) >= 0;
+  };
+  for (std::size_t k = 0; k < k_count; ++k) {
     double step = 16.0 / kGrid;
-    for (int attempt = 0; margin < 0; ++attempt) {
+    for (int attempt = 0; !satisfied(k); ++attempt) {
       if (attempt >= 80) return std::nullopt;
       std::size_t best = n;
       for (std::size_t i = 0; i < n; ++i)
@@ -207,8 +212,6 @@ std::optional<Allocation> round_and_repair(const AllocationProblem& p, LazyExact
       const double delta = std::min(step, a.at(best, k_count));
       a.at(best, k) += delta;
       a.at(best, k_count) -= delta;
-      column[best] = Q(a.at(best, k));
-      margin = exact_task_margin(exact.get().l[k], column, exact.get().threshold[k]);
       step *= 2.0;
     }
   }
@@ -334,7 +337,9 @@ AllocationResult solve_deterministic(Solve& s) {
 
 /// One local solve: the own interior-point method (μ₀ = mu_init), or Ipopt (also when the former fails).
 /// Ipopt backs up the own method only for the uniform and warm starts (`fallback`): a failed polish of another
-/// start costs an Ipopt run (tens of ms to seconds) for a point the other starts usually beat.
+/// start costs an Ipopt run (tens of ms to seconds) for a point the other starts usually beat. Never after
+/// the time limit, nor above starts.max_start_variables: there one factorization of Ipopt's KKT matrix
+/// (MUMPS) takes minutes, and Ipopt checks its own time limit only between iterations.
 detail::LocalOutcome local_solve(const Solve& s, const std::vector<double>& rhs, const std::vector<double>* start,
                                  double mu_init, bool fallback) {
   const auto& o = s.options;
@@ -342,8 +347,10 @@ detail::LocalOutcome local_solve(const Solve& s, const std::vector<double>& rhs,
     detail::InteriorPointOptions io;
     io.max_iterations = o.max_iterations;
     io.mu_init = mu_init;
+    io.deadline = s.t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit));
     auto own = detail::interior_point_solve(s.p, rhs, start, io);
-    if (own.converged || !fallback) {
+    const bool big = s.p.num_robots() * s.cols() > o.starts.max_start_variables;
+    if (own.converged || !fallback || own.out_of_time || big) {
       own.status = "interior point, " + own.status;
       return own;
     }
@@ -434,6 +441,7 @@ AllocationResult solve_stochastic(Solve& s) {
   // point can be repaired, all are retried with a larger safety margin.
   // Each start's candidates are timed and recorded (AllocationResult::starts).
   const auto timed = [&](StartKind kind, const auto& run) {
+    if (!candidates.empty() && s.elapsed() >= o.time_limit) return;  // out of time: keep the points found
     const auto t = Clock::now();
     const std::size_t before = candidates.size();
     run();

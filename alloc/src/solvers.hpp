@@ -1,5 +1,6 @@
 #pragma once
 // Private interfaces between solve.cpp and the solver back ends (one heavy header each, in its own .cpp).
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -39,6 +40,7 @@ struct LocalOutcome {
   double objective = 0.0;
   std::string status;
   int iterations = 0;
+  bool out_of_time = false;  ///< stopped at its deadline (its last iterate is in x)
 };
 
 /// Ipopt on the log form. rhs[k] = log(1 − P_k) − margin, or +inf for a vacuous task.
@@ -59,6 +61,8 @@ struct InteriorPointOptions {
   double warm_mu_init = 1e-4;
   double warm_bound_push = 1e-6;
   double phase1_margin = 1e-3;  ///< phase 1 stops at max_r (g_r − c_r) < −phase1_margin
+  /// The solve stops (status "time limit", its last iterate returned) once this point is passed.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 /// Above this many non-vacuous tasks the dense K'×K' Schur complement is not worth it; use Ipopt.
 inline constexpr std::size_t kInteriorPointMaxTasks = 64;

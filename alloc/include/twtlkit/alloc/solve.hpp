@@ -81,7 +81,7 @@ struct SolveOptions {
   Mode mode = Mode::Stochastic;
   LocalSolver local_solver = LocalSolver::InteriorPoint;
   double gap = 1e-6;            ///< global: stop when (upper − objective) ≤ gap·max(1, |upper|)
-  double time_limit = 60.0;     ///< seconds (global and deterministic; Ipopt has its own cap too)
+  double time_limit = 60.0;     ///< seconds; stochastic: no further start begins, and an interior-point solve stops, after it
   double safety_margin = 1e-9;  ///< subtracted from log(1 − P_k) in the float models
   std::optional<Allocation> warm_start;  ///< stochastic/global: start Ipopt from this point
   int max_iterations = 3000;    ///< Ipopt iteration cap
