@@ -6,6 +6,7 @@
 // located diagnostics); the check_* functions then check that value — the constraints of (3)/(4)
 // and the objective, each lower bound against its provenance, and every input against its source.
 #include <CGAL/Exact_rational.h>
+#include <CGAL/Fraction_traits.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,8 @@ namespace twtlkit::alloc {
 namespace {
 
 using detail::Q;
+using Fractions = CGAL::Fraction_traits<Q>;
+using Z = Fractions::Numerator_type;
 using nlohmann::json;
 
 struct Malformed {
@@ -162,6 +165,15 @@ ParsedCertificate parse_certificate(const json& root) {
 
 std::string at(std::size_t i, std::size_t k) { return "[" + std::to_string(i) + "][" + std::to_string(k) + "]"; }
 
+/// v[lo] · … · v[hi − 1] (1 when empty), by halving the range so that GMP multiplies numbers of
+/// similar length.
+Z range_product(const std::vector<Z>& v, std::size_t lo, std::size_t hi) {
+  if (hi - lo == 0) return Z(1);
+  if (hi - lo == 1) return v[lo];
+  const std::size_t mid = lo + (hi - lo) / 2;
+  return range_product(v, lo, mid) * range_product(v, mid, hi);
+}
+
 void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report) {
   auto& f = report.findings;
   const std::size_t n = c.n(), k_count = c.k();
@@ -187,14 +199,21 @@ void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report
     if (sum != 1) f.push_back("(3c) row of robot " + c.robot_names[i] + " sums to " + detail::q_text(sum) + ", not exactly 1");
   }
   for (std::size_t k = 0; k < k_count; ++k) {
-    // Independent of exact.cpp's product tree: a plain left-to-right rational product.
-    Q product(1);
+    // Written apart from exact.cpp's product tree: the factors' numerators and denominators as
+    // integers, multiplied by halving the range (a left-to-right product costs O(N²) word operations,
+    // a rational one a gcd of ever longer numbers at every step: minutes at N = 10,000).
+    std::vector<Z> nums, dens;
     for (std::size_t i = 0; i < n; ++i) {
       const Q& a = c.allocation[i * (k_count + 1) + k].value;
       const Q& l = c.lower[i * k_count + k].value;
-      if (a != 0 && l != 0) product *= Q(1) - a * l;
+      if (a == 0 || l == 0) continue;
+      Z num, den;
+      Fractions::Decompose()(Q(Q(1) - a * l), num, den);
+      nums.push_back(std::move(num));
+      dens.push_back(std::move(den));
     }
-    const Q margin = Q(1) - product - c.threshold[k].value;
+    const Q margin = Q(1) - Fractions::Compose()(range_product(nums, 0, nums.size()), range_product(dens, 0, dens.size())) -
+                     c.threshold[k].value;
     TaskAudit t{c.task_names[k], c.threshold[k].text, detail::to_double(margin), margin >= 0};
     if (!t.holds)
       f.push_back("(4) task " + c.task_names[k] + ": 1 - prod(1 - P*L) is below its threshold " + c.threshold[k].text +

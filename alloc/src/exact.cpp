@@ -20,6 +20,13 @@ constexpr long kMaxExponent = 2000;
 
 // Integer arithmetic (no gcd per step, unlike rationals): parsing was ~13 % of a simulation run.
 Z pow10(long k) {
+  // Decimal texts have short fractions (certificates: ≤ 40 digits for 2^-40 grid points): keep those.
+  static const std::vector<Z> small = [] {
+    std::vector<Z> p(64, Z(1));
+    for (std::size_t j = 1; j < p.size(); ++j) p[j] = p[j - 1] * Z(10);
+    return p;
+  }();
+  if (k >= 0 && k < static_cast<long>(small.size())) return small[static_cast<std::size_t>(k)];
   Z result(1), base(10);
   while (k > 0) {
     if (k & 1) result *= base;
