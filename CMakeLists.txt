@@ -9,6 +9,11 @@ option(TWTLKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TWTLKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TWTLKIT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (CI: build-asan/)" OFF)
 option(TWTLKIT_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang only; scripts/fuzz.sh: build-fuzz/)" OFF)
+option(TWTLKIT_BUILD_PYTHON "Build the Python module twtlkit (pybind11) into build/python" ON)
+# A sanitized interpreter would be needed to load a sanitized extension: no Python module there.
+if(TWTLKIT_SANITIZE OR TWTLKIT_BUILD_FUZZERS)
+  set(TWTLKIT_BUILD_PYTHON OFF)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -92,6 +97,9 @@ add_subdirectory(verify)
 add_subdirectory(alloc)
 add_subdirectory(fleet)
 add_subdirectory(cli)
+if(TWTLKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- installable package: the CLI, public headers, static libraries, twtlkitConfig.cmake
 # (find_package(twtlkit) then link twtlkit::logic … twtlkit::alloc).

@@ -29,6 +29,7 @@
 #include "twtlkit/alloc/certificate.hpp"
 #include "twtlkit/alloc/instance_io.hpp"
 #include "twtlkit/alloc/solve.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 #include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::cli {
@@ -46,6 +47,16 @@ struct AllocateArgs {
   std::string format = "table";
 };
 
+/// Probabilities and margins are lower bounds (or float estimates of ones): printed with 17
+/// significant digits (JSON) or 15 (table), rounded down (issue 13 §5).
+nlohmann::ordered_json lower_numbers(const std::vector<double>& xs) {
+  auto out = nlohmann::ordered_json::array();
+  for (const double x : xs) out.push_back(json_number_text(verify::probability_text(x, verify::Rounding::Down)));
+  return out;
+}
+
+std::string lower_text(double x) { return verify::probability_text(x, verify::Rounding::Down, 15); }
+
 nlohmann::ordered_json result_json(const alloc::AllocationProblem& p, const alloc::AllocationResult& r) {
   nlohmann::ordered_json j;
   j["status"] = alloc::to_string(r.status);
@@ -60,8 +71,8 @@ nlohmann::ordered_json result_json(const alloc::AllocationProblem& p, const allo
     for (std::size_t k = 0; k < r.allocation.columns; ++k) row.push_back(r.allocation.at(i, k));
     rows.push_back(row);
   }
-  j["task_probability"] = r.task_probability;
-  j["task_margin_lower"] = r.task_margin;
+  j["task_probability"] = lower_numbers(r.task_probability);
+  j["task_margin_lower"] = lower_numbers(r.task_margin);
   j["solve_seconds"] = r.solve_seconds;
   j["nodes"] = r.nodes;
   j["start"] = r.start ? nlohmann::ordered_json(alloc::to_string(*r.start)) : nlohmann::ordered_json(nullptr);
@@ -78,7 +89,7 @@ nlohmann::ordered_json result_json(const alloc::AllocationProblem& p, const allo
     auto& inf = j["infeasibility"];
     inf["unreachable"] = nlohmann::ordered_json::array();
     for (auto t : r.infeasibility.unreachable) inf["unreachable"].push_back(p.tasks[t.index()].name);
-    inf["max_probability"] = r.infeasibility.max_probability;
+    inf["max_probability"] = lower_numbers(r.infeasibility.max_probability);
     inf["jointly_infeasible"] = r.infeasibility.jointly_infeasible;
   }
   return j;
@@ -93,7 +104,7 @@ void print_table(const alloc::AllocationProblem& p, const alloc::AllocationResul
       const bool bad = std::find(r.infeasibility.unreachable.begin(), r.infeasibility.unreachable.end(),
                                  alloc::TaskId(static_cast<std::uint32_t>(k))) != r.infeasibility.unreachable.end();
       std::cout << "  task " << p.tasks[k].name << ": threshold " << p.tasks[k].threshold.text
-                << ", highest reachable with every robot " << std::setprecision(9) << r.infeasibility.max_probability[k]
+                << ", highest reachable with every robot " << lower_text(r.infeasibility.max_probability[k])
                 << (bad ? "  <- cannot be met" : "") << "\n";
     }
     if (r.infeasibility.jointly_infeasible) std::cout << "  the tasks are reachable one by one but not all together\n";
@@ -106,22 +117,19 @@ void print_table(const alloc::AllocationProblem& p, const alloc::AllocationResul
   if (r.start) std::cout << "  start " << alloc::to_string(*r.start);
   std::cout << "  (" << std::setprecision(3) << r.solve_seconds * 1e3 << " ms, exact check "
             << (r.exactly_verified ? "passed" : "FAILED") << ")\n";
+  // 15 significant digits (rounded down): an entry 1 − 2⁻⁴⁰ is not shown as 1.
   std::cout << std::left << std::setw(16) << "robot";
-  for (const auto& t : p.tasks) std::cout << std::setw(12) << t.name;
-  std::cout << std::setw(12) << "(own)" << "\n";
+  for (const auto& t : p.tasks) std::cout << std::setw(19) << t.name;
+  std::cout << std::setw(19) << "(own)" << "\n";
   for (std::size_t i = 0; i < p.num_robots(); ++i) {
     std::cout << std::setw(16) << p.robots[i];
-    for (std::size_t k = 0; k <= p.num_tasks(); ++k) {
-      std::ostringstream cell;
-      cell << std::fixed << std::setprecision(6) << r.allocation.at(i, k);
-      std::cout << std::setw(12) << cell.str();
-    }
+    for (std::size_t k = 0; k <= p.num_tasks(); ++k) std::cout << std::setw(19) << lower_text(r.allocation.at(i, k));
     std::cout << "\n";
   }
   for (std::size_t k = 0; k < p.num_tasks(); ++k)
-    std::cout << "task " << p.tasks[k].name << ": probability " << std::setprecision(12) << r.task_probability[k]
-              << " >= threshold " << p.tasks[k].threshold.text << " (exact margin >= " << std::setprecision(6)
-              << r.task_margin[k] << ")\n";
+    std::cout << "task " << p.tasks[k].name << ": probability " << lower_text(r.task_probability[k])
+              << " >= threshold " << p.tasks[k].threshold.text << " (exact margin >= " << lower_text(r.task_margin[k])
+              << ")\n";
 }
 
 int run_allocate(const AllocateArgs& a) {
@@ -177,7 +185,7 @@ int run_allocate(const AllocateArgs& a) {
   } else if (!a.cert.empty()) {
     std::cerr << "twtlkit allocate: no allocation, no certificate written\n";
   }
-  if (a.format == "json") std::cout << result_json(p, r).dump(2) << "\n";
+  if (a.format == "json") std::cout << dump_json(result_json(p, r), 2) << "\n";
   else print_table(p, r);
   return r.allocation.p.empty() ? 1 : 0;
 }

@@ -24,6 +24,7 @@
 #include "twtlkit/verify/audit_sources.hpp"
 #include "twtlkit/verify/certificate.hpp"
 #include "twtlkit/verify/exact_number.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 #include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::cli {
@@ -119,9 +120,11 @@ int audit_bound(const std::string& text, const AuditArgs& a, const verify::Sourc
     for (const auto& c : r.claims) {
       std::cout << "  " << (c.holds ? "ok  " : "FAIL") << "  ";
       if (!c.robot.empty() || !c.task.empty()) std::cout << c.robot << " / " << c.task << "  ";
-      std::cout << c.initial << "  K=" << c.horizon << "  claimed " << verify::exact_to_decimal(c.claimed, 9)
-                << (c.holds ? " <= " : " > ") << "exact " << c.quantifier << " "
-                << verify::exact_to_decimal(c.exact, 9) << (c.holds ? "" : "  (a lower bound may not exceed it)")
+      // 15 significant digits, both rounded down (so a claim that holds is never shown above its
+      // exact value, and 1 − 10⁻¹⁰ is not shown as 1); the JSON output has both exactly.
+      std::cout << c.initial << "  K=" << c.horizon << "  claimed "
+                << verify::probability_text(c.claimed, verify::Rounding::Down, 15) << (c.holds ? " <= " : " > ")
+                << "exact " << c.quantifier << " " << verify::probability_text(c.exact, verify::Rounding::Down, 15) << (c.holds ? "" : "  (a lower bound may not exceed it)")
                 << "\n";
     }
     for (const auto& f : r.findings) std::cout << "violation: " << f << "\n";
@@ -132,6 +135,13 @@ int audit_bound(const std::string& text, const AuditArgs& a, const verify::Sourc
     print_verdict(outcome);
   }
   return exit_code(outcome, a.require_sources);
+}
+
+/// A task's exact margin, rounded down to `digits` significant digits.
+std::string margin_text(const alloc::TaskAudit& t, int digits) {
+  verify::ExactNumber margin;
+  margin.text = t.margin_exact;
+  return verify::probability_text(margin, verify::Rounding::Down, digits);
 }
 
 int audit_allocation(const std::string& text, const AuditArgs& a, const verify::SourceSearch& search,
@@ -154,14 +164,17 @@ int audit_allocation(const std::string& text, const AuditArgs& a, const verify::
     j["notes"] = r.notes;
     auto& tasks = j["tasks"] = nlohmann::ordered_json::array();
     for (const auto& t : r.tasks)
-      tasks.push_back({{"name", t.name}, {"threshold", t.threshold}, {"margin", t.margin}, {"holds", t.holds}});
-    std::cout << j.dump(2) << "\n";
+      tasks.push_back({{"name", t.name}, {"threshold", t.threshold},
+                       {"margin", json_number_text(margin_text(t, 17))},
+                       {"margin_exact", t.margin_exact}, {"holds", t.holds}});
+    std::cout << dump_json(j, 2) << "\n";
   } else {
     std::cout << "allocation certificate: " << r.robots << " robots, " << r.tasks.size()
               << " tasks checked exactly\n";
     for (const auto& t : r.tasks)
       std::cout << "  " << (t.holds ? "ok  " : "FAIL") << "  task " << t.name << "  threshold " << t.threshold
-                << "  exact margin ~ " << std::setprecision(6) << t.margin << "\n";
+                << "  exact margin >= "
+                << margin_text(t, 15) << "\n";
     for (const auto& n : r.notes) std::cout << "note: " << n << "\n";
     for (const auto& f : r.findings) std::cout << "violation: " << f << "\n";
     print_verdict(outcome);

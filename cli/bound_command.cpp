@@ -255,14 +255,20 @@ int run_bound(const BoundArgs& a) {
           if ((which == 0 && !want_pi) || (which == 1 && !want_ro)) continue;
           std::cout << "robot " << sc.robots[row.robot].id << ", task " << sc.tasks[row.task].name
                     << ", " << (which == 0 ? "pi-eps" : "robust-optimal") << " (per start cell, '-' not allowed):\n";
-          std::vector<std::string> grid(static_cast<std::size_t>(map.rows) * map.cols, "   -  ");
+          // 15 significant digits rounded down, as in the table (1 − 10⁻¹⁰ is not shown as 1);
+          // columns as wide as the longest value.
+          std::vector<std::string> grid(static_cast<std::size_t>(map.rows) * map.cols, "-");
+          std::size_t width = 1;
           for (std::size_t c = 0; c < row.cells.size(); ++c) {
             const auto& b = row.bound().starts[c];
-            grid[map.index(row.cells[c])] = " " + fixed(which == 0 ? b.pi_eps : b.robust_optimal, 3) + " ";
+            std::string& cell = grid[map.index(row.cells[c])];
+            cell = verify::probability_text(which == 0 ? b.pi_eps : b.robust_optimal, verify::Rounding::Down, 15);
+            width = std::max(width, cell.size());
           }
           for (std::uint32_t rr = 0; rr < map.rows; ++rr) {
-            std::cout << "  ";
-            for (std::uint32_t cc = 0; cc < map.cols; ++cc) std::cout << grid[rr * map.cols + cc];
+            std::cout << " ";
+            for (std::uint32_t cc = 0; cc < map.cols; ++cc)
+              std::cout << " " << std::setw(static_cast<int>(width)) << grid[rr * map.cols + cc];
             std::cout << "\n";
           }
         }

@@ -182,4 +182,26 @@ std::optional<mdp::Cell> parse_cell(std::string text) {
   return cell;
 }
 
+namespace {
+// A string value no other output contains: nlohmann escapes the control character as \u001f.
+constexpr std::string_view kNumberMark = "\x1fnumber:";
+constexpr std::string_view kDumpedMark = "\"\\u001fnumber:";
+}  // namespace
+
+nlohmann::ordered_json json_number_text(const std::string& text) { return std::string(kNumberMark) + text; }
+
+std::string dump_json(const nlohmann::ordered_json& j, int indent) {
+  const std::string dumped = j.dump(indent);
+  std::string out;
+  out.reserve(dumped.size());
+  std::size_t from = 0;
+  for (std::size_t at; (at = dumped.find(kDumpedMark, from)) != std::string::npos;) {
+    const std::size_t begin = at + kDumpedMark.size();
+    const std::size_t end = dumped.find('"', begin);  // a number text holds no quote
+    out.append(dumped, from, at - from).append(dumped, begin, end - begin);
+    from = end + 1;
+  }
+  return out.append(dumped, from, std::string::npos);
+}
+
 }  // namespace twtlkit::cli

@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "twtlkit/mdp/scenario.hpp"
 
 namespace twtlkit::cli {
@@ -48,6 +50,14 @@ class InputText {
 /// directory or a missing parent directory is refused too. Writes nothing; the final write still
 /// goes through write_text (the file may appear in between).
 [[nodiscard]] bool check_writable(const std::string& path, bool overwrite, std::string& error);
+
+/// A JSON value that dump_json writes as the number `text` verbatim: a probability printed by
+/// verify::probability_text (full precision, rounded in its sound direction), which nlohmann's own
+/// shortest round-trip decimal is not (it may lie above a lower bound). `text` must be a JSON number.
+[[nodiscard]] nlohmann::ordered_json json_number_text(const std::string& text);
+
+/// j.dump(indent), with every json_number_text value written as its number.
+[[nodiscard]] std::string dump_json(const nlohmann::ordered_json& j, int indent);
 
 /// A grid cell given as "row,col" (or "(row,col)", or "row col"); nullopt when it is not one.
 [[nodiscard]] std::optional<mdp::Cell> parse_cell(std::string text);

@@ -195,7 +195,7 @@ void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report
       if (a != 0 && l != 0) product *= Q(1) - a * l;
     }
     const Q margin = Q(1) - product - c.threshold[k].value;
-    TaskAudit t{c.task_names[k], c.threshold[k].text, detail::to_double(margin), margin >= 0};
+    TaskAudit t{c.task_names[k], c.threshold[k].text, detail::to_double(margin), detail::q_text(margin), margin >= 0};
     if (!t.holds)
       f.push_back("(4) task " + c.task_names[k] + ": 1 - prod(1 - P*L) is below its threshold " + c.threshold[k].text +
                   " (margin " + std::to_string(t.margin) + ")");

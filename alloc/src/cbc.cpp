@@ -8,11 +8,24 @@
 #include <OsiClpSolverInterface.hpp>
 
 #include <cmath>
+#include <mutex>
 
 #include "coin_rows.hpp"
 #include "solvers.hpp"
 
 namespace twtlkit::alloc::detail {
+
+namespace {
+// CbcMain0/CbcMain1 read their arguments through process-wide state (the command reader of
+// CbcSolver.cpp), so two solves at once in one process corrupt each other's options — seen from
+// the Python module's threads as "String of -quit is illegal …" and "no assignment within the time
+// limit". One Cbc driver run at a time per process, like Ipopt (ipopt.cpp); the time limit counts
+// from when the run starts.
+std::mutex& cbc_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
 
 MilpOutcome cbc_solve(const AllocationProblem& problem, const std::vector<double>& b, double time_limit) {
   MilpOutcome out;
@@ -51,6 +64,7 @@ MilpOutcome cbc_solve(const AllocationProblem& problem, const std::vector<double
   // The standard Cbc driver (CbcMain1) with its default cut generators (knapsack covers, Gomory,
   // probing, …) and heuristics; a bare CbcModel::branchAndBound has none and branches far more.
   CbcSolverUsefulData data;
+  const std::lock_guard<std::mutex> lock(cbc_mutex());
   CbcMain0(model, data);
   const std::string seconds = std::to_string(std::max(0.01, time_limit));
   const char* argv[] = {"twtlkit", "-log", "0", "-slog", "0", "-sec", seconds.c_str(), "-ratioGap", "0",
