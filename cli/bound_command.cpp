@@ -229,16 +229,17 @@ int run_bound(const BoundArgs& a) {
               << "…), horizon T = " << horizon << "; sound lower bounds (rounded down)\n";
     if (!all_cells) {
       std::cout << std::left << std::setw(10) << "robot" << std::setw(10) << "task" << std::setw(10)
-                << "start" << (want_pi ? "pi-eps              " : "") << (want_ro ? "robust-opt          " : "")
+                << "start" << (want_pi ? "pi-eps                " : "") << (want_ro ? "robust-opt            " : "")
                 << (want_pi && want_ro ? "gain      " : "") << "product(states/trans)  ms\n";
       for (const Row& row : rows) {
         const auto& b = row.bound().starts[0];
         std::cout << std::left << std::setw(10) << sc.robots[row.robot].id << std::setw(10)
                   << sc.tasks[row.task].name << std::setw(10) << mdp::to_string(row.cells[0]);
-        // 15 significant digits, rounded down: 1 − 10⁻¹⁰ is not shown as 1.
-        if (want_pi) std::cout << std::setw(20) << verify::probability_text(b.pi_eps, verify::Rounding::Down, 15);
+        // 15 significant digits, rounded down: 1 − 10⁻¹⁰ is not shown as 1. The widest text,
+        // "d.dddddddddddddde-NNN", is 21 characters.
+        if (want_pi) std::cout << std::setw(22) << verify::probability_text(b.pi_eps, verify::Rounding::Down, 15);
         if (want_ro)
-          std::cout << std::setw(20) << verify::probability_text(b.robust_optimal, verify::Rounding::Down, 15);
+          std::cout << std::setw(22) << verify::probability_text(b.robust_optimal, verify::Rounding::Down, 15);
         if (want_pi && want_ro) {
           const double gain = b.robust_optimal - b.pi_eps;
           std::cout << std::setw(10) << (gain >= 0 ? "+" : "") + fixed(gain, 6);

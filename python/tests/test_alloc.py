@@ -56,6 +56,7 @@ def test_instance_as_a_dict_and_threshold_expectations(tmp_path):
     assert r["allocation_exact"] == [[1, 0]] and r["thresholds"] == [Fraction(1, 5)]
     a = twtlkit.audit(r["certificate"])
     assert a["verdict"] in ("VALID", "VALID-UNBOUND") and a["tasks"][0]["margin"] == pytest.approx(0.05)
+    assert a["tasks"][0]["margin_exact"] == Fraction(1, 4) - Fraction(1, 5)  # exactly
     # the auditor's own threshold above the certificate's: INVALID
     assert twtlkit.audit(r["certificate"], expect_thresholds={"t": "0.3"})["verdict"] == "INVALID"
     assert twtlkit.audit(r["certificate"], expect_thresholds={"t": Fraction(1, 5)})["verdict"] != "INVALID"

@@ -83,7 +83,7 @@ expect_rc(audit 0)
 expect_match(audit out "ok +task t +threshold 0 +exact margin >= 1e-13\n" "\nVALID\n")
 twt(ajs audit tiny.cert.json --format json)
 expect_rc(ajs 0)
-expect_match(ajs out "\"margin\": 1e-13," "\"margin_exact\": \"1/10000000000000\"")
+expect_match(ajs out "\"margin\": 1e-13," "\"margin_exact\": \"0.0000000000001\"")
 # A bound certificate of the corridor: claims below 1e-12 are displayed with their digits.
 twt(bcert bound corridor.yaml --policy pi-eps --cert corridor.cert.json)
 expect_rc(bcert 0)

@@ -232,7 +232,8 @@ BuildResult IntervalModelBuilder::build() {
             row_ok = false;
           }
         }
-        if (e.lo != e.hi) {
+        // The enclosures decide lo ≤ hi almost always; only the rest go through the memo.
+        if (e.lo != e.hi && values_[e.lo].up > values_[e.hi].down) {
           auto [it, fresh] = order_memo.try_emplace({e.lo, e.hi}, true);
           if (fresh) it->second = facts.ordered(e.lo, e.hi);
           if (!it->second) {
@@ -287,15 +288,15 @@ BuildResult IntervalModelBuilder::build() {
   m.values_ = std::move(values_);
   m.value_canonical_ = std::move(value_canonical_);
   const std::size_t t = m.column_.size();
-  for (auto* v : {&m.lower_down_, &m.lower_up_, &m.upper_down_, &m.upper_up_}) v->reserve(t);
+  for (auto* v : {&m.lower_down_, &m.lower_up_, &m.upper_down_, &m.upper_up_}) v->resize(t);
   for (std::size_t k = 0; k < t; ++k) {
     const ExactNumber& lo = m.values_[m.lower_id_[k]];
     const ExactNumber& hi = m.values_[m.upper_id_[k]];
     // Clamp to [0, 1] (the exact values are inside, so this only tightens enclosures).
-    m.lower_down_.push_back(std::max(0.0, lo.down));
-    m.lower_up_.push_back(std::min(1.0, lo.up));
-    m.upper_down_.push_back(std::max(0.0, hi.down));
-    m.upper_up_.push_back(std::min(1.0, hi.up));
+    m.lower_down_[k] = std::max(0.0, lo.down);
+    m.lower_up_[k] = std::min(1.0, lo.up);
+    m.upper_down_[k] = std::max(0.0, hi.down);
+    m.upper_up_[k] = std::min(1.0, hi.up);
   }
   entries_.clear();
   values_.clear();

@@ -44,13 +44,16 @@ class Scanner {
   std::optional<std::string_view> string() {
     if (!take('"')) return std::nullopt;
     const std::size_t begin = pos_;
-    while (pos_ < text_.size()) {
-      const auto c = static_cast<unsigned char>(text_[pos_]);
-      if (c == '"') return text_.substr(begin, pos_++ - begin);
-      if (c == '\\' || c < 0x20 || c >= 0x80) return std::nullopt;
-      ++pos_;
+    const char* p = text_.data() + pos_;
+    const char* const end = text_.data() + text_.size();
+    // One unsigned comparison rules out control and non-ASCII bytes (c − 0x20 ≥ 0x60).
+    for (; p != end; ++p) {
+      const auto c = static_cast<unsigned char>(*p);
+      if (static_cast<unsigned char>(c - 0x20) >= 0x60 || c == '"' || c == '\\') break;
     }
-    return std::nullopt;
+    pos_ = static_cast<std::size_t>(p - text_.data());
+    if (p == end || *p != '"') return std::nullopt;
+    return text_.substr(begin, pos_++ - begin);
   }
   /// A JSON number (strict grammar) as its text.
   std::optional<std::string_view> number() {
@@ -138,11 +141,24 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
     if (it == index.end()) return std::nullopt;
     return it->second;
   };
+  // A state's transitions are mostly listed together: the last "from" is looked up once.
+  std::string_view last_from_name;
+  std::optional<std::uint32_t> last_from;
+  auto from_state = [&](std::optional<std::string_view> name) -> std::optional<std::uint32_t> {
+    if (name && last_from && *name == last_from_name) return last_from;
+    const auto s = state(name);
+    if (s) {
+      last_from_name = *name;
+      last_from = s;
+    }
+    return s;
+  };
   auto probability = [&]() -> std::optional<std::uint32_t> {
     const auto t = in.peek('"') ? in.string() : in.number();
     if (!t) return std::nullopt;
     return builder->value_text(*t);
   };
+  std::optional<std::uint32_t> no_action;  // the id of the action "" (an interval DTMC's only one)
   std::string_view last_action_name;
   std::uint32_t last_action = 0;
   bool have_last_action = false;
@@ -158,11 +174,13 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
         return true;
       };
       bool ok = false;
-      if (*key == "from") ok = once(from, state(in.string()));
-      else if (*key == "to") ok = once(to, state(in.string()));
-      else if (*key == "lower") ok = once(lo, probability());
-      else if (*key == "upper") ok = once(hi, probability());
-      else if (*key == "action" && type == ModelType::Imdp) {
+      // Dispatch on the first letter, then compare once (five keys per transition).
+      const char first = key->empty() ? '\0' : key->front();
+      if (first == 'f' && *key == "from") ok = once(from, from_state(in.string()));
+      else if (first == 't' && *key == "to") ok = once(to, state(in.string()));
+      else if (first == 'l' && *key == "lower") ok = once(lo, probability());
+      else if (first == 'u' && *key == "upper") ok = once(hi, probability());
+      else if (first == 'a' && *key == "action" && type == ModelType::Imdp) {
         const auto a = in.string();
         if (a && (!have_last_action || *a != last_action_name)) {  // consecutive ones mostly share it
           last_action_name = *a;
@@ -175,8 +193,9 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
     } while (in.take(','));
     if (!in.take('}') || !from || !to || !lo || !hi) return false;
     if (type == ModelType::Imdp && !action) return false;
-    builder->add_transition(ModelState(*from), action.value_or(builder->action("")), ModelState(*to),
-                            *lo, *hi);
+    // "" is interned at the end of the first transition, as it always was (action ids unchanged).
+    if (!no_action) no_action = builder->action("");
+    builder->add_transition(ModelState(*from), action ? *action : *no_action, ModelState(*to), *lo, *hi);
     return true;
   };
 

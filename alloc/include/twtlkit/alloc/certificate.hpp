@@ -78,7 +78,7 @@ struct TaskAudit {
   std::string name;
   std::string threshold;      ///< exact text
   double margin = 0.0;        ///< exact margin rounded to nearest (display)
-  std::string margin_exact;   ///< the exact margin 1 − Π(1 − P·L) − P_k as "p/q" (print it with probability_text)
+  std::string margin_exact;   ///< the exact margin 1 − Π(1 − P·L) − P_k (a finite decimal or "p/q"; print it with probability_text)
   bool holds = false;         ///< (4) holds exactly
 };
 
