@@ -97,9 +97,6 @@ add_subdirectory(verify)
 add_subdirectory(alloc)
 add_subdirectory(fleet)
 add_subdirectory(cli)
-if(TWTLKIT_BUILD_PYTHON)
-  add_subdirectory(python)
-endif()
 
 # ---- installable package: the CLI, public headers, static libraries, twtlkitConfig.cmake
 # (find_package(twtlkit) then link twtlkit::logic … twtlkit::alloc).
@@ -117,6 +114,10 @@ if(TWTLKIT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# After enable_testing(): python/ registers its pytest suite with ctest.
+if(TWTLKIT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(TWTLKIT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
