@@ -108,6 +108,15 @@ py::dict allocate(const std::string& text, const std::string& name, const std::s
   return out;
 }
 
+/// The fields every audit reports the same way (as `twtlkit audit --format json`).
+template <typename Report>
+void add_verdict(py::dict& out, const Report& r) {
+  out["verdict"] = std::string(verify::to_string(r.verdict));
+  out["valid"] = r.valid;
+  out["findings"] = r.findings;
+  out["unbound"] = r.unbound;
+}
+
 py::dict audit(const std::string& text, const std::string& file, const std::vector<std::string>& sources,
                const std::map<std::string, std::string>& expect_thresholds, const std::optional<std::string>& base_dir) {
   verify::SourceSearch search;
@@ -137,10 +146,7 @@ py::dict audit(const std::string& text, const std::string& file, const std::vect
       if (!r.diagnostics.empty()) raise_spec_error(r.diagnostics);
       raise_spec_error(file, r.findings.empty() ? "not a bound certificate" : r.findings.front());
     }
-    out["verdict"] = std::string(verify::to_string(r.verdict));
-    out["valid"] = r.valid;
-    out["findings"] = r.findings;
-    out["unbound"] = r.unbound;
+    add_verdict(out, r);
     out["model_rederived"] = r.model_rederived;
     out["model_note"] = r.model_note;
     py::list claims;
@@ -175,10 +181,7 @@ py::dict audit(const std::string& text, const std::string& file, const std::vect
       r = alloc::audit_allocation_certificate(text, search.certificate_dir, file, options);
     }
     if (r.malformed) raise_spec_error(r.diagnostics);
-    out["verdict"] = std::string(verify::to_string(r.verdict));
-    out["valid"] = r.valid;
-    out["findings"] = r.findings;
-    out["unbound"] = r.unbound;
+    add_verdict(out, r);
     out["notes"] = r.notes;
     py::list tasks;
     for (const auto& t : r.tasks) {
