@@ -63,6 +63,7 @@ def test_dfa_round_trip_through_json():
     assert back == d
     assert back.transitions == d.transitions == doc["transitions"]
     assert back.accepting == d.accepting == doc["accepting"]
+    assert d.states == list(range(doc["num_states"])) and d.initial == doc["initial"]
     r = twtlkit.dfa("[H^1 P]^[1,2] * [H^0 D]^[0,2]", relaxed=True)
     assert twtlkit.Dfa.from_json(r.to_json()) == r and r.kind == "relaxed"
     assert d.to_dot().startswith("digraph")

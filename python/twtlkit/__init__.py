@@ -55,6 +55,7 @@ def _dfa_transitions(self):
 
 
 Dfa.transitions = property(_dfa_transitions)
+Dfa.states = property(lambda self: list(range(self.num_states)), doc="the states 0 … num_states − 1")
 
 
 # ---- scenarios and interval models
