@@ -229,16 +229,17 @@ int run_bound(const BoundArgs& a) {
               << "…), horizon T = " << horizon << "; sound lower bounds (rounded down)\n";
     if (!all_cells) {
       std::cout << std::left << std::setw(10) << "robot" << std::setw(10) << "task" << std::setw(10)
-                << "start" << (want_pi ? "pi-eps              " : "") << (want_ro ? "robust-opt          " : "")
+                << "start" << (want_pi ? "pi-eps                " : "") << (want_ro ? "robust-opt            " : "")
                 << (want_pi && want_ro ? "gain      " : "") << "product(states/trans)  ms\n";
       for (const Row& row : rows) {
         const auto& b = row.bound().starts[0];
         std::cout << std::left << std::setw(10) << sc.robots[row.robot].id << std::setw(10)
                   << sc.tasks[row.task].name << std::setw(10) << mdp::to_string(row.cells[0]);
-        // 15 significant digits, rounded down: 1 − 10⁻¹⁰ is not shown as 1.
-        if (want_pi) std::cout << std::setw(20) << verify::probability_text(b.pi_eps, verify::Rounding::Down, 15);
+        // 15 significant digits, rounded down: 1 − 10⁻¹⁰ is not shown as 1. The widest text,
+        // "d.dddddddddddddde-NNN", is 21 characters.
+        if (want_pi) std::cout << std::setw(22) << verify::probability_text(b.pi_eps, verify::Rounding::Down, 15);
         if (want_ro)
-          std::cout << std::setw(20) << verify::probability_text(b.robust_optimal, verify::Rounding::Down, 15);
+          std::cout << std::setw(22) << verify::probability_text(b.robust_optimal, verify::Rounding::Down, 15);
         if (want_pi && want_ro) {
           const double gain = b.robust_optimal - b.pi_eps;
           std::cout << std::setw(10) << (gain >= 0 ? "+" : "") + fixed(gain, 6);
@@ -255,14 +256,20 @@ int run_bound(const BoundArgs& a) {
           if ((which == 0 && !want_pi) || (which == 1 && !want_ro)) continue;
           std::cout << "robot " << sc.robots[row.robot].id << ", task " << sc.tasks[row.task].name
                     << ", " << (which == 0 ? "pi-eps" : "robust-optimal") << " (per start cell, '-' not allowed):\n";
-          std::vector<std::string> grid(static_cast<std::size_t>(map.rows) * map.cols, "   -  ");
+          // 15 significant digits rounded down, as in the table (1 − 10⁻¹⁰ is not shown as 1);
+          // columns as wide as the longest value.
+          std::vector<std::string> grid(static_cast<std::size_t>(map.rows) * map.cols, "-");
+          std::size_t width = 1;
           for (std::size_t c = 0; c < row.cells.size(); ++c) {
             const auto& b = row.bound().starts[c];
-            grid[map.index(row.cells[c])] = " " + fixed(which == 0 ? b.pi_eps : b.robust_optimal, 3) + " ";
+            std::string& cell = grid[map.index(row.cells[c])];
+            cell = verify::probability_text(which == 0 ? b.pi_eps : b.robust_optimal, verify::Rounding::Down, 15);
+            width = std::max(width, cell.size());
           }
           for (std::uint32_t rr = 0; rr < map.rows; ++rr) {
-            std::cout << "  ";
-            for (std::uint32_t cc = 0; cc < map.cols; ++cc) std::cout << grid[rr * map.cols + cc];
+            std::cout << " ";
+            for (std::uint32_t cc = 0; cc < map.cols; ++cc)
+              std::cout << " " << std::setw(static_cast<int>(width)) << grid[rr * map.cols + cc];
             std::cout << "\n";
           }
         }
