@@ -137,8 +137,10 @@ int audit_bound(const std::string& text, const AuditArgs& a, const verify::Sourc
   return exit_code(outcome, a.require_sources);
 }
 
-/// A task's exact margin, rounded down to `digits` significant digits.
+/// A task's exact margin, rounded down to `digits` significant digits (from the largest double below
+/// it when the exact text was too long to keep).
 std::string margin_text(const alloc::TaskAudit& t, int digits) {
+  if (t.margin_exact.empty()) return verify::probability_text(t.margin_lower, verify::Rounding::Down, digits);
   verify::ExactNumber margin;
   margin.text = t.margin_exact;
   return verify::probability_text(margin, verify::Rounding::Down, digits);
@@ -166,7 +168,8 @@ int audit_allocation(const std::string& text, const AuditArgs& a, const verify::
     for (const auto& t : r.tasks)
       tasks.push_back({{"name", t.name}, {"threshold", t.threshold},
                        {"margin", json_number_text(margin_text(t, 17))},
-                       {"margin_exact", t.margin_exact}, {"holds", t.holds}});
+                       {"margin_exact", t.margin_exact.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(t.margin_exact)},
+                       {"holds", t.holds}});
     std::cout << dump_json(j, 2) << "\n";
   } else {
     std::cout << "allocation certificate: " << r.robots << " robots, " << r.tasks.size()

@@ -20,6 +20,7 @@
 #include "twtlkit/mdp/scenario_yaml.hpp"
 #include "twtlkit/verify/certificate.hpp"
 #include "twtlkit/verify/confidence.hpp"
+#include "twtlkit/verify/exact_number.hpp"
 #include "twtlkit/verify/product_interval.hpp"
 #include "twtlkit/verify/sha256.hpp"
 
@@ -214,7 +215,8 @@ void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report
     }
     const Q margin = Q(1) - Fractions::Compose()(range_product(nums, 0, nums.size()), range_product(dens, 0, dens.size())) -
                      c.threshold[k].value;
-    TaskAudit t{c.task_names[k], c.threshold[k].text, detail::to_double(margin), detail::q_text(margin), margin >= 0};
+    TaskAudit t{c.task_names[k], c.threshold[k].text, detail::to_double(margin), detail::round_down(margin),
+                detail::q_text_within(margin, verify::kMaxExactNumberChars).value_or(""), margin >= 0};
     if (!t.holds)
       f.push_back("(4) task " + c.task_names[k] + ": 1 - prod(1 - P*L) is below its threshold " + c.threshold[k].text +
                   " (margin " + std::to_string(t.margin) + ")");

@@ -126,12 +126,15 @@ std::string q_text(const Q& q) {
   FT::Decompose()(q, num, den);
   if (den == Z(1)) return z_text(num);
   // Terminating decimal iff den = 2^a 5^b; then q = num·2^(k−a)·5^(k−b) / 10^k with k = max(a, b).
+  // Counting stops past 80 (then it is p/q anyway): dividing a 600,000-bit denominator of an
+  // N = 10,000 audit by 2 once per factor was quadratic.
+  constexpr long kMaxDecimals = 80;
   Z d = den;
   long a = 0, b = 0;
-  while (d % Z(2) == Z(0)) { d /= Z(2); ++a; }
-  while (d % Z(5) == Z(0)) { d /= Z(5); ++b; }
+  while (a <= kMaxDecimals && d % Z(2) == Z(0)) { d /= Z(2); ++a; }
+  while (b <= kMaxDecimals && d % Z(5) == Z(0)) { d /= Z(5); ++b; }
   const long k = std::max(a, b);
-  if (d == Z(1) && k <= 80) {
+  if (d == Z(1) && k <= kMaxDecimals) {
     Z scaled = num < Z(0) ? Z(-num) : num;
     for (long j = a; j < k; ++j) scaled *= Z(2);
     for (long j = b; j < k; ++j) scaled *= Z(5);
@@ -146,7 +149,21 @@ std::string q_text(const Q& q) {
   return z_text(num) + "/" + z_text(den);
 }
 
+std::optional<std::string> q_text_within(const Q& q, std::size_t max_chars) {
+  Z num, den;
+  FT::Decompose()(q, num, den);
+  const Z limit = pow10(static_cast<long>(max_chars / 2) - 2);  // "p/q", the sign and a decimal point fit
+  if ((num < Z(0) ? Z(-num) : num) >= limit || den >= limit) return std::nullopt;
+  return q_text(q);
+}
+
 double to_double(const Q& q) { return CGAL::to_double(q); }
+
+double round_down(const Q& q) {
+  double d = to_double(q);
+  while (Q(d) > q) d = std::nextafter(d, -std::numeric_limits<double>::infinity());
+  return d;
+}
 
 Q exact_task_margin(const std::vector<Q>& l_column, const std::vector<Q>& p_column, const Q& threshold) {
   // Π (1 − p·l) as (Π numerators)/(Π denominators) with balanced product trees: no gcd per step,

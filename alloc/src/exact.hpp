@@ -25,7 +25,12 @@ using Q = CGAL::Exact_rational;
 [[nodiscard]] inline Q q_of(double v) { return Q(v); }
 
 /// Nearest double (round to nearest is not guaranteed; within one ulp).
+/// q_text(q) when it has at most about max_chars characters, decided before converting (at N = 10,000
+/// an audit margin has ~10⁵ digits); nullopt otherwise.
+[[nodiscard]] std::optional<std::string> q_text_within(const Q& q, std::size_t max_chars);
 [[nodiscard]] double to_double(const Q& q);
+/// Largest double ≤ q.
+[[nodiscard]] double round_down(const Q& q);
 
 /// Exact (4) for one task: 1 − Π_i (1 − P[i][k]·L[i][k]) − P_k, with L and P_k exact.
 /// Products skip robots with P[i][k] = 0. O(N) rational multiplications.

@@ -19,13 +19,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kGrid = 1099511627776.0;  // 2^40 = 2^kAllocationGridBits
 static_assert(kAllocationGridBits == 40);
 
-/// Largest double ≤ q.
-double round_down(const Q& q) {
-  double d = detail::to_double(q);
-  while (Q(d) > q) d = std::nextafter(d, -std::numeric_limits<double>::infinity());
-  return d;
-}
-
 std::vector<double> log_rhs(const AllocationProblem& p, double margin) {
   std::vector<double> rhs(p.num_tasks());
   for (std::size_t k = 0; k < p.num_tasks(); ++k) {
@@ -59,7 +52,7 @@ ExactCheck check_exact(const AllocationProblem& p, detail::LazyExactProblem& exa
       std::vector<Q> q_column(a.robots);
       for (std::size_t i = 0; i < a.robots; ++i) q_column[i] = Q(column[i]);
       const Q margin = detail::exact_task_margin(exact.get().l[k], q_column, exact.get().threshold[k]);
-      c.margin.push_back(round_down(margin));
+      c.margin.push_back(detail::round_down(margin));
       violated = margin < 0;
     }
     if (violated) {

@@ -189,7 +189,7 @@ py::dict audit(const std::string& text, const std::string& file, const std::vect
       d["name"] = t.name;
       d["threshold"] = fraction(verify::parse_exact(t.threshold).value());
       d["margin"] = t.margin;
-      d["margin_exact"] = fraction(t.margin_exact);
+      d["margin_exact"] = t.margin_exact.empty() ? py::none() : fraction(t.margin_exact);
       d["holds"] = t.holds;
       tasks.append(d);
     }

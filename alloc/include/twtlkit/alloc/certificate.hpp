@@ -78,7 +78,10 @@ struct TaskAudit {
   std::string name;
   std::string threshold;      ///< exact text
   double margin = 0.0;        ///< exact margin rounded to nearest (display)
-  std::string margin_exact;   ///< the exact margin 1 − Π(1 − P·L) − P_k (a finite decimal or "p/q"; print it with probability_text)
+  double margin_lower = 0.0;  ///< the largest double ≤ the exact margin
+  /// The exact margin 1 − Π(1 − P·L) − P_k (a finite decimal or "p/q"; print it with probability_text);
+  /// empty when longer than verify::kMaxExactNumberChars (at N = 10,000 it has ~10⁵ digits).
+  std::string margin_exact;
   bool holds = false;         ///< (4) holds exactly
 };
 
