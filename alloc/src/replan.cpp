@@ -69,6 +69,7 @@ ReplanResult replan(const AllocationProblem& p, const Allocation& current, const
       if (rq < residual) rq = residual;  // paranoia: never below the exact residual
       sub.tasks.push_back(Task{p.tasks[k].name, ExactValue{detail::to_double(rq), detail::q_text(rq)}});
     }
+    for (const Task& t : sub.tasks) out.residual_thresholds.push_back(t.threshold);
     for (auto i : free_robots) {
       sub.robots.push_back(p.robots[i]);
       for (std::size_t k = 0; k < cols; ++k) sub.value.push_back(p.value[i * cols + k]);

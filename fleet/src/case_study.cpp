@@ -93,6 +93,11 @@ std::vector<SimulationResult> run_jobs(const CaseOneOptions& options, const Case
         };
       try {
         results[j] = job(so, cb, sink);
+        if (!results[j].stopped.empty()) {  // no later job: the fleet cannot go on
+          std::lock_guard lock(failure_mutex);
+          stop = true;
+          return;
+        }
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -135,8 +140,13 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
   std::vector<std::vector<double>> it_rates;
   std::vector<double> it_rewards;
   double alloc_sum = 0.0, alloc_cpu_sum = 0.0;
+  std::vector<std::uint64_t> iterations_at(options.episodes, 0);  // iterations that reached episode e
   for (std::uint64_t m = 0; m < options.iterations; ++m) {
     const SimulationResult& res = results[r * options.iterations + m];
+    if (!res.failures.empty() || !res.restarts.empty() || !res.replans.empty())
+      run.events.push_back({m, res.failures, res.restarts, res.replans});
+    if (res.episodes.empty()) continue;  // not run (the Case stopped before), or stopped at once
+    ++run.iterations_run;
     run.wall_seconds += res.wall_seconds;
     std::vector<double> sat(k_count, 0.0), sat_early(k_count, 0.0);
     double reward = 0.0;
@@ -148,6 +158,7 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
       }
       reward += rec.reward;
       run.reward_curve[e] += rec.reward / static_cast<double>(options.iterations);
+      ++iterations_at[e];
       alloc_sum += rec.allocation_seconds;
       alloc_cpu_sum += rec.allocation_cpu_seconds;
       run.fallbacks += rec.fell_back ? 1 : 0;
@@ -165,6 +176,11 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
     it_rates.push_back(std::move(this_rates));
     it_rewards.push_back(reward / ne);
   }
+  // A stopped Case: the mean over the iterations that reached episode e (exactly the plain mean
+  // when every iteration ran, which leaves these numbers untouched).
+  for (std::uint64_t e = 0; e < options.episodes; ++e)
+    if (iterations_at[e] > 0 && iterations_at[e] != options.iterations)
+      run.reward_curve[e] *= static_cast<double>(options.iterations) / static_cast<double>(iterations_at[e]);
   for (std::uint64_t w = 0; w < n_windows; ++w) {
     const std::uint64_t len =
         std::min(window_length, options.episodes - w * window_length) * options.iterations;
@@ -227,6 +243,10 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
       1, std::min(options.share_windows, std::max<std::uint64_t>(options.episodes, 1)));
   const std::uint64_t window_length = (options.episodes + windows - 1) / std::max<std::uint64_t>(windows, 1);
   AllocationTotals totals;
+  for (std::size_t j = 0; j < results.size() && out.stopped.empty(); ++j)
+    if (!results[j].stopped.empty())
+      out.stopped = fmt::format("{} bounds, iteration {}, {}", bound_kind_name(options.bounds[j / options.iterations]),
+                                j % options.iterations, results[j].stopped);
   for (std::size_t r = 0; r < options.bounds.size(); ++r)
     out.runs.push_back(summarize_run(setup, options, results, r, window_length, out, totals));
   const std::uint64_t alloc_count = options.bounds.size() * options.iterations * options.episodes;
@@ -331,6 +351,39 @@ std::string case_two_csv(const std::vector<CaseTwoPoint>& points) {
   return out;
 }
 
+std::string run_events_text(const CaseOneResult& result) {
+  std::string out;
+  auto robot = [&](RobotId i) {
+    return i.index() < result.robot_names.size() ? result.robot_names[i.index()] : std::to_string(i.value());
+  };
+  for (const RunSummary& run : result.runs)
+    for (const IterationEvents& ev : run.events) {
+      out += fmt::format("\n{} bounds, iteration {}:\n", bound_kind_name(run.bounds), ev.iteration);
+      for (const FailureRecord& f : ev.failures)
+        out += fmt::format("  failure: robot {} from episode {}: {}\n", robot(f.robot), f.episode, f.cause);
+      for (const RestartRecord& r : ev.restarts)
+        out += fmt::format("  restart: robot {} back from episode {}: {}\n", robot(r.robot), r.episode, r.detail);
+      for (const ReplanRecord& p : ev.replans) {
+        std::string failed, affected, residual;
+        for (RobotId i : p.failed) failed += (failed.empty() ? "" : ", ") + robot(i);
+        for (TaskId k : p.affected) affected += (affected.empty() ? "" : ", ") + result.task_names.at(k.index());
+        for (std::size_t k = 0; k < p.residual_thresholds.size(); ++k)
+          residual += fmt::format("{}{}={}", k ? ", " : "", result.task_names.at(k), p.residual_thresholds[k]);
+        out += fmt::format("  re-plan of episode {} (failed: {}): affected tasks [{}], residual thresholds [{}], "
+                           "{}{}\n",
+                           p.episode, failed, affected, residual, p.feasible ? "feasible" : "infeasible",
+                           p.executed ? ", executed" : ", not executed (every live robot had already run the episode)");
+      }
+    }
+  if (!result.ignored_messages.empty()) {
+    out += "\nmessages ignored or rejected:";
+    for (const auto& [reason, count] : result.ignored_messages) out += fmt::format(" {} {};", reason, count);
+    out.back() = '\n';
+  }
+  if (!result.stopped.empty()) out += "\nSTOPPED: " + result.stopped + "\n";
+  return out;
+}
+
 std::string case_one_summary(const CaseOneResult& result) {
   std::string out = fmt::format("Case 1: {} episodes x {} iterations, {} robots, {} tasks\n",
                                 result.episodes, result.iterations, result.robot_names.size(),
@@ -368,6 +421,7 @@ std::string case_one_summary(const CaseOneResult& result) {
       }
     }
   }
+  out += run_events_text(result);
   out += fmt::format(
       "\nwall {:.2f} s on {} thread(s), CPU {:.2f} s; allocation CPU {:.2f} s ({:.0f} % of CPU), "
       "allocation wall {:.2f} s summed over threads ({:.3f} ms mean per episode)\n",

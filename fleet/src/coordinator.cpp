@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <ctime>
 
 #include "twtlkit/alloc/certificate.hpp"
@@ -95,6 +96,33 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
   return problem;
 }
 
+std::string shortfall(const AllocationProblem& problem) {
+  // Per task the most it can reach, every robot on it alone: 1 − Π_i (1 − L[i][k]) (checked
+  // exactly by alloc); a task below its threshold there cannot be met by any allocation.
+  const alloc::InfeasibilityReport report = alloc::single_task_reachability(problem);
+  std::string out;
+  for (alloc::TaskId k : report.unreachable) {
+    const double reach = report.max_probability.at(k.index());
+    const double p = problem.tasks[k.index()].threshold.value;
+    char line[256];
+    std::snprintf(line, sizeof line, "%stask %s reaches at most %.6g with every robot on it, below P = %s by %.6g",
+                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach,
+                  problem.tasks[k.index()].threshold.text.c_str(), p - reach);
+    out += line;
+  }
+  if (out.empty())
+    out = "every task is reachable alone (most reachable:";
+  else
+    return out;
+  for (std::size_t k = 0; k < problem.num_tasks(); ++k) {
+    char part[128];
+    std::snprintf(part, sizeof part, " %s %.6g of P = %s", problem.tasks[k].name.c_str(),
+                  report.max_probability.at(k), problem.tasks[k].threshold.text.c_str());
+    out += part;
+  }
+  return out + "), but the solver found no allocation meeting them all together";
+}
+
 double thread_cpu_seconds() {
   timespec ts{};
   if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
@@ -135,8 +163,9 @@ AllocationDecision Coordinator::allocate(const std::vector<RobotStats>& stats) {
   SolveReply r = solver_(d.problem, warm);
   d.solve_seconds = elapsed();
   if (!r.feasible) {
-    std::string what = "allocation infeasible with the static lower bounds (Assumption 2 fails)";
-    if (!r.message.empty()) what += ": " + r.message;
+    std::string what = "allocation infeasible with the static lower bounds (Assumption 2 fails) for "
+                       "the " + std::to_string(stats.size()) + " robot(s) left: " + shortfall(d.problem);
+    if (!r.message.empty()) what += "; solver: " + r.message;
     if (!adaptive_message.empty()) what += "; with the adaptive bounds: " + adaptive_message;
     throw CoordinatorError(what);
   }

@@ -144,17 +144,56 @@ AllocationSolver stochastic_solver(alloc::SolveOptions base) {
 Replanner stochastic_replanner(alloc::SolveOptions base) {
   base.mode = alloc::Mode::Stochastic;
   // Remark 3 has one implementation, alloc::replan: the committed robots' rows are their realized
-  // tasks (as run_simulation passes them), the free robots are re-allocated against residual
+  // tasks (as replan_episode passes them), the free robots are re-allocated against residual
   // thresholds computed exactly, and the combined allocation is checked exactly on the full problem.
   return [base](const AllocationProblem& problem, const alloc::ReplanRequest& request,
-                const Allocation& current) -> std::optional<Allocation> {
+                const Allocation& current) {
     alloc::ReplanResult r = alloc::replan(problem, current, request, base);
     const bool ok = (r.result.status == alloc::SolveStatus::Optimal ||
                      r.result.status == alloc::SolveStatus::Feasible) &&
                     r.result.exactly_verified;
-    if (!ok) return std::nullopt;
-    return std::move(r.result.allocation);
+    ReplanReport report;
+    if (ok) report.allocation = std::move(r.result.allocation);
+    report.affected = std::move(r.affected_tasks);
+    report.residual_thresholds = std::move(r.residual_thresholds);
+    report.message = std::move(r.result.message);
+    return report;
   };
+}
+
+ReplanRecord replan_episode(const Replanner& replanner, std::uint64_t episode,
+                            AllocationDecision& decision, const std::vector<RobotId>& failed,
+                            const std::vector<Role>& role_of, const std::vector<bool>& alive,
+                            EpisodeRecord& record) {
+  auto row_id = [](std::size_t row) { return alloc::RobotId(static_cast<std::uint32_t>(row)); };
+  const std::size_t k_count = decision.problem.num_tasks();
+  ReplanRecord out;
+  out.episode = episode;
+  out.failed = failed;
+  alloc::ReplanRequest request;
+  for (std::size_t row = 0; row < decision.robots.size(); ++row) {
+    const RobotId i = decision.robots[row];
+    if (std::find(failed.begin(), failed.end(), i) != failed.end()) request.failed.push_back(row_id(row));
+    else if (alive.at(i.index()) && role_of.at(i.index()).is_task()) request.committed.push_back(row_id(row));
+  }
+  // The replanner sees the committed robots' rows as their realized (sampled) task.
+  Allocation realized = decision.allocation;
+  for (alloc::RobotId row : request.committed) {
+    for (std::size_t k = 0; k <= k_count; ++k) realized.at(row.index(), k) = 0.0;
+    realized.at(row.index(), role_of[decision.robots[row.index()].index()].task.index()) = 1.0;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
+  ReplanReport report = replanner(decision.problem, request, realized);
+  record.allocation_seconds += seconds_since(t0);
+  record.allocation_cpu_seconds += thread_cpu_seconds() - c0;
+  record.replanned = true;
+  out.affected = std::move(report.affected);
+  for (const alloc::ExactValue& v : report.residual_thresholds) out.residual_thresholds.push_back(v.text);
+  out.message = std::move(report.message);
+  out.feasible = report.allocation.has_value();
+  if (report.allocation) decision.allocation = std::move(*report.allocation);
+  return out;
 }
 
 SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOptions& options,
@@ -192,7 +231,13 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
     stats.clear();
     for (std::size_t i = 0; i < n_robots; ++i)
       if (alive[i]) stats.push_back(agents[i].stats());
-    AllocationDecision decision = coordinator.allocate(stats);  // lines 4–6
+    AllocationDecision decision;
+    try {
+      decision = coordinator.allocate(stats);  // lines 4–6
+    } catch (const CoordinatorError& error) {
+      result.stopped = "episode " + std::to_string(e) + ": " + error.what();
+      break;
+    }
     EpisodeRecord rec;
     rec.satisfied.assign(k_count, 0);
     rec.assigned.assign(n_robots, Role::failed());
@@ -208,32 +253,17 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
 
     // Failures at this episode (Remark 3): the allocation was sent, then these robots fail; the
     // tasks they were committed to are re-planned among the robots that sampled the virtual task.
-    alloc::ReplanRequest request;
+    std::vector<RobotId> failed;
     for (const mdp::Failure& f : setup.failures)
       if (f.episode == e && f.robot < n_robots && alive[f.robot]) {
         alive[f.robot] = false;
-        for (std::size_t row = 0; row < decision.robots.size(); ++row)
-          if (decision.robots[row].index() == f.robot) request.failed.push_back(row_id(row));
+        failed.push_back(RobotId(static_cast<std::uint32_t>(f.robot)));
+        result.failures.push_back({failed.back(), e, "scripted by the scenario"});
       }
-    if (!request.failed.empty() && replanner) {
-      for (std::size_t row = 0; row < decision.robots.size(); ++row) {
-        const std::size_t i = decision.robots[row].index();
-        if (alive[i] && role_of[i].is_task()) request.committed.push_back(row_id(row));
-      }
-      // The replanner sees the committed robots' rows as their realized (sampled) task.
-      Allocation realized = decision.allocation;
-      for (alloc::RobotId row : request.committed) {
-        for (std::size_t k = 0; k <= k_count; ++k) realized.at(row.index(), k) = 0.0;
-        realized.at(row.index(), role_of[decision.robots[row.index()].index()].task.index()) = 1.0;
-      }
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = thread_cpu_seconds();
-      std::optional<Allocation> again = replanner(decision.problem, request, realized);
-      rec.allocation_seconds += seconds_since(t0);
-      rec.allocation_cpu_seconds += thread_cpu_seconds() - c0;
-      rec.replanned = true;
-      if (again) {
-        decision.allocation = std::move(*again);
+    if (!failed.empty() && replanner) {
+      ReplanRecord replan = replan_episode(replanner, e, decision, failed, role_of, alive, rec);
+      if (replan.feasible) {
+        replan.executed = true;
         for (std::size_t row = 0; row < decision.robots.size(); ++row) {
           const std::size_t i = decision.robots[row].index();
           if (alive[i] && !role_of[i].is_task())  // uncommitted: sample from the new plan
@@ -241,6 +271,7 @@ SimulationResult run_simulation(const SimulationSetup& setup, const SimulationOp
                 agents[i].sample_task(Coordinator::assignment(decision, row_id(row)), streams[i]);
         }
       }
+      result.replans.push_back(std::move(replan));
     }
     if (certificates && options.certificate_every > 0 && e % options.certificate_every == 0)
       certificates(e, decision);

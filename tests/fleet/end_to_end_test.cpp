@@ -93,6 +93,12 @@ TEST(SimEndToEnd, FailedRobotIsRemovedAndTasksReplanned) {
     else EXPECT_EQ(r.episodes[e].assigned[2], Role::failed()) << e;
     EXPECT_EQ(r.episodes[e].replanned, e == 40) << e;
   }
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0].robot, RobotId(2));
+  EXPECT_EQ(r.failures[0].episode, 40u);
+  ASSERT_EQ(r.replans.size(), 1u);
+  EXPECT_EQ(r.replans[0].episode, 40u);
+  EXPECT_EQ(r.replans[0].failed, std::vector<RobotId>{RobotId(2)});
 }
 
 TEST(SimEndToEnd, ReplannerKeepsCommittedRowsDropsFailedOnesAndMeetsFourExactly) {
@@ -105,7 +111,13 @@ TEST(SimEndToEnd, ReplannerKeepsCommittedRowsDropsFailedOnesAndMeetsFourExactly)
   alloc::ReplanRequest request;
   request.failed = {alloc::RobotId(1)};
   request.committed = {alloc::RobotId(0)};
-  const std::optional<Allocation> again = stochastic_replanner()(problem, request, current);
+  const ReplanReport report = stochastic_replanner()(problem, request, current);
+  const std::optional<Allocation>& again = report.allocation;
+  // The residual threshold for the free robot: 1 − (1 − 0.9)/(1 − 0.8) = 0.5, rounded up.
+  ASSERT_EQ(report.residual_thresholds.size(), 1u);
+  EXPECT_GE(report.residual_thresholds[0].value, 0.5);
+  EXPECT_LE(report.residual_thresholds[0].value, 0.5 + 1e-15);
+  ASSERT_EQ(report.affected.size(), 1u);
   ASSERT_TRUE(again.has_value());
   EXPECT_EQ(again->at(0, 0), 1.0);  // committed: unchanged
   EXPECT_EQ(again->at(1, 0), 0.0);  // failed: the virtual task
@@ -116,7 +128,7 @@ TEST(SimEndToEnd, ReplannerKeepsCommittedRowsDropsFailedOnesAndMeetsFourExactly)
   // Without the free robot the task cannot be met: no re-plan.
   alloc::ReplanRequest none = request;
   none.failed.push_back(alloc::RobotId(2));
-  EXPECT_FALSE(stochastic_replanner()(problem, none, current).has_value());
+  EXPECT_FALSE(stochastic_replanner()(problem, none, current).allocation.has_value());
 }
 
 TEST(SimEndToEnd, CertificatesEveryKthEpisode) {

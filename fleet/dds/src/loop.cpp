@@ -54,9 +54,38 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
   result.episodes.reserve(options.episodes);
   std::vector<Role> role_of(n_robots);
   auto row_id = [](std::size_t row) { return alloc::RobotId(static_cast<std::uint32_t>(row)); };
+  // What the transport found out (robot processes that died, left or came back), as of episode e.
+  auto take_events = [&](std::uint64_t e) {
+    TransportEvents ev = transport.take_events();
+    std::vector<RobotId> failed;
+    for (fleet::FailureRecord& f : ev.failed) {
+      if (!alive.at(f.robot.index())) continue;
+      alive[f.robot.index()] = false;
+      f.episode = e;
+      failed.push_back(f.robot);
+      result.failures.push_back(std::move(f));
+    }
+    for (fleet::RestartRecord& r : ev.rejoined) {
+      alive.at(r.robot.index()) = true;
+      r.episode = e;
+      result.restarts.push_back(std::move(r));
+    }
+    return failed;
+  };
   for (std::uint64_t e = 0; e < options.episodes; ++e) {
     const std::vector<RobotStats> stats = transport.stats(e, alive);  // Alg. 3 lines 2–3
-    AllocationDecision decision = coordinator.allocate(stats);         // lines 4–6
+    (void)take_events(e);  // failed before sending their stats: allocated nothing from e on
+    if (stats.empty()) {
+      result.stopped = "episode " + std::to_string(e) + ": no robot is left";
+      break;
+    }
+    AllocationDecision decision;
+    try {
+      decision = coordinator.allocate(stats);  // lines 4–6, among the robots left
+    } catch (const CoordinatorError& error) {
+      result.stopped = "episode " + std::to_string(e) + ": " + error.what();
+      break;
+    }
     EpisodeRecord rec;
     rec.satisfied.assign(k_count, 0);
     rec.assigned.assign(n_robots, Role::failed());
@@ -73,14 +102,24 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
     assignments.reserve(decision.robots.size());
     for (std::size_t row = 0; row < decision.robots.size(); ++row) assignments.push_back(assignment_of(row));
 
-    bool failing = false;
+    std::vector<RobotId> scripted;
     for (const mdp::Failure& f : setup.failures)
-      failing = failing || (f.episode == e && f.robot < n_robots && alive[f.robot]);
+      if (f.episode == e && f.robot < n_robots && alive[f.robot])
+        scripted.push_back(RobotId(static_cast<std::uint32_t>(f.robot)));
     std::vector<EpisodeOutcome> outcomes;
-    if (!failing) {
+    if (scripted.empty()) {
       if (certificates && options.certificate_every > 0 && e % options.certificate_every == 0)
         certificates(e, decision);
       outcomes = transport.execute(e, assignments);  // Alg. 3 line 7, Alg. 2 lines 10–27
+      // Robots that died during the episode (their outcome never came): Remark 3 on this episode's
+      // plan with the others' realized roles. Every live robot has already run, so the re-plan
+      // records what the failure cost (affected tasks, residual thresholds) and is not executed;
+      // the next episode is allocated among the robots left.
+      const std::vector<RobotId> died = take_events(e);
+      if (!died.empty() && replanner) {
+        for (const EpisodeOutcome& out : outcomes) role_of[out.robot.index()] = out.role;
+        result.replans.push_back(fleet::replan_episode(replanner, e, decision, died, role_of, alive, rec));
+      }
     } else {
       // Remark 3: the allocation was sent and every robot sampled its task; then these robots fail,
       // and the tasks they were committed to are re-planned among the robots that sampled the
@@ -88,32 +127,14 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
       const std::vector<Role> sampled = transport.commit(assignments);
       for (std::size_t row = 0; row < decision.robots.size(); ++row)
         role_of[decision.robots[row].index()] = sampled[row];
-      alloc::ReplanRequest request;
-      for (const mdp::Failure& f : setup.failures)
-        if (f.episode == e && f.robot < n_robots && alive[f.robot]) {
-          alive[f.robot] = false;
-          for (std::size_t row = 0; row < decision.robots.size(); ++row)
-            if (decision.robots[row].index() == f.robot) request.failed.push_back(row_id(row));
-        }
+      for (RobotId i : scripted) {
+        alive[i.index()] = false;
+        result.failures.push_back({i, e, "scripted by the scenario"});
+      }
       if (replanner) {
-        for (std::size_t row = 0; row < decision.robots.size(); ++row) {
-          const std::size_t i = decision.robots[row].index();
-          if (alive[i] && role_of[i].is_task()) request.committed.push_back(row_id(row));
-        }
-        // The replanner sees the committed robots' rows as their realized (sampled) task.
-        Allocation realized = decision.allocation;
-        for (alloc::RobotId row : request.committed) {
-          for (std::size_t k = 0; k <= k_count; ++k) realized.at(row.index(), k) = 0.0;
-          realized.at(row.index(), role_of[decision.robots[row.index()].index()].task.index()) = 1.0;
-        }
-        const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = thread_cpu_seconds();
-        std::optional<Allocation> again = replanner(decision.problem, request, realized);
-        rec.allocation_seconds += seconds_since(t0);
-        rec.allocation_cpu_seconds += thread_cpu_seconds() - c0;
-        rec.replanned = true;
-        if (again) {
-          decision.allocation = std::move(*again);
+        ReplanRecord replan = fleet::replan_episode(replanner, e, decision, scripted, role_of, alive, rec);
+        if (replan.feasible) {
+          replan.executed = true;
           std::vector<AssignmentMessage> resample;
           std::vector<std::size_t> resampled_robots;
           for (std::size_t row = 0; row < decision.robots.size(); ++row) {
@@ -127,6 +148,7 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
           for (std::size_t j = 0; j < resampled_robots.size(); ++j)
             role_of[resampled_robots[j]] = again_sampled[j];
         }
+        result.replans.push_back(std::move(replan));
       }
       if (certificates && options.certificate_every > 0 && e % options.certificate_every == 0)
         certificates(e, decision);

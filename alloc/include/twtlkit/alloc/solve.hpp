@@ -201,6 +201,9 @@ struct ReplanResult {
   AllocationResult result;            ///< allocation over ALL robots of the original problem
   std::vector<TaskId> affected_tasks; ///< tasks whose (4) the failures broke
   std::vector<RobotId> reallocated;   ///< robots whose rows were re-optimized
+  /// P'_k of the sub-problem the free robots were re-allocated against (rounded up, never below the
+  /// exact residual); empty when no task was affected.
+  std::vector<ExactValue> residual_thresholds;
 };
 [[nodiscard]] ReplanResult replan(const AllocationProblem& problem, const Allocation& current,
                                   const ReplanRequest& request, const SolveOptions& options);

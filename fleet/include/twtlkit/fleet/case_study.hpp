@@ -52,6 +52,14 @@ struct TaskRate {
   double min_rate = 0.0;    ///< lowest iteration rate
 };
 
+/// What happened to the robots in one iteration: failures, restarts, re-plannings (simulation.hpp).
+struct IterationEvents {
+  std::uint64_t iteration = 0;
+  std::vector<FailureRecord> failures;
+  std::vector<RestartRecord> restarts;
+  std::vector<ReplanRecord> replans;
+};
+
 struct RunSummary {
   BoundKind bounds = BoundKind::Adaptive;
   std::vector<TaskRate> tasks;
@@ -66,6 +74,9 @@ struct RunSummary {
   std::uint64_t fallbacks = 0;           ///< episodes where adaptive was infeasible
   std::uint64_t replans = 0;
   double wall_seconds = 0.0;             ///< sum of this kind's job times
+  std::vector<IterationEvents> events;   ///< iterations with failures, restarts or re-plans
+  /// Iterations that ran (all of them unless the Case stopped); rates and rewards are over these.
+  std::uint64_t iterations_run = 0;
 };
 
 struct CaseOneResult {
@@ -85,6 +96,12 @@ struct CaseOneResult {
   /// The raw per-iteration rates [run][iteration][task], for tests of determinism.
   std::vector<std::vector<std::vector<double>>> iteration_rates;
   std::vector<std::vector<double>> iteration_rewards;  ///< [run][iteration] mean reward / episode
+  /// Non-empty: a run stopped early (SimulationResult::stopped, with its bound kind and iteration);
+  /// no later job was started, and the figures are over what ran.
+  std::string stopped;
+  /// Messages the transport ignored or rejected, by reason (filled by whoever owns the transport;
+  /// empty in process).
+  std::vector<std::pair<std::string, std::uint64_t>> ignored_messages;
 };
 
 /// Case 1. Throws CoordinatorError when an allocation is infeasible with both bounds.
@@ -138,6 +155,9 @@ struct CaseTwoPoint {
 [[nodiscard]] std::string shares_csv(const CaseOneResult& result);
 /// factor,robots,allocation_seconds_mean,allocation_cpu_seconds_mean,median,max,fallbacks,wall
 [[nodiscard]] std::string case_two_csv(const std::vector<CaseTwoPoint>& points);
+/// The failures, restarts, re-plannings, ignored messages and the stop of a Case 1, as text (part of
+/// case_one_summary; empty when nothing happened).
+[[nodiscard]] std::string run_events_text(const CaseOneResult& result);
 /// A short human-readable summary of Case 1 (rates vs thresholds, rewards, who does what at the end).
 [[nodiscard]] std::string case_one_summary(const CaseOneResult& result);
 

@@ -97,6 +97,12 @@ struct AllocationDecision {
 [[nodiscard]] std::string decision_certificate(const AllocationDecision& decision,
                                                const alloc::CertificateContext& source = {});
 
+/// Why no allocation can meet (4) on `problem`, task by task: each task whose threshold exceeds
+/// 1 − Π_i (1 − L[i][k]) (every robot on it alone; alloc::single_task_reachability, exact) with the
+/// most it reaches and how far short; otherwise that the tasks are reachable alone but not jointly.
+/// O(N·K) exact arithmetic.
+[[nodiscard]] std::string shortfall(const AllocationProblem& problem);
+
 /// CPU time consumed by the calling thread (CLOCK_THREAD_CPUTIME_ID), in seconds: unlike wall time
 /// it does not count waiting for the Ipopt lock or for a loaded machine.
 [[nodiscard]] double thread_cpu_seconds();

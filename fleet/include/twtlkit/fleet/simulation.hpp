@@ -99,8 +99,45 @@ struct EpisodeRecord {
   bool replanned = false;               ///< a failure triggered re-planning
 };
 
+/// A robot out of the run (Remark 3) from `episode` on: scripted by the scenario, or detected by a
+/// transport (a robot process that died or left).
+struct FailureRecord {
+  RobotId robot;
+  std::uint64_t episode = 0;  ///< the first episode the robot does not complete
+  std::string cause;
+};
+
+/// A robot back in the run from `episode` on (a restarted robot process that resumed from its
+/// checkpoint); `detail` says from which of its episodes its learned state comes.
+struct RestartRecord {
+  RobotId robot;
+  std::uint64_t episode = 0;
+  std::string detail;
+};
+
+/// One Remark-3 re-planning of episode `episode` after failures.
+struct ReplanRecord {
+  std::uint64_t episode = 0;
+  std::vector<RobotId> failed;
+  std::vector<TaskId> affected;                  ///< tasks whose (4) the failures broke
+  std::vector<std::string> residual_thresholds;  ///< P'_k (exact decimals) of the free robots
+  bool feasible = false;     ///< the free robots can restore (4) exactly
+  /// Whether the free robots executed the re-planned rows. False when the failure was noticed only
+  /// after every robot had run the episode (a robot process that died during it): the re-plan then
+  /// records exactly what the failure cost that episode, and the next episode is allocated among
+  /// the robots left.
+  bool executed = false;
+  std::string message;
+};
+
 struct SimulationResult {
-  std::vector<EpisodeRecord> episodes;
+  std::vector<EpisodeRecord> episodes;  ///< fewer than asked when the run stopped
+  std::vector<FailureRecord> failures;
+  std::vector<RestartRecord> restarts;
+  std::vector<ReplanRecord> replans;
+  /// Non-empty: the run stopped before its last episode and why (the robots left cannot meet the
+  /// thresholds even with the static bounds: which tasks, how far short).
+  std::string stopped;
   double wall_seconds = 0.0;
 };
 
@@ -110,13 +147,33 @@ using CertificateSink = std::function<void(std::uint64_t episode, const Allocati
 /// Called after every episode with the number of episodes done.
 using EpisodeCallback = std::function<void(std::uint64_t done)>;
 
+/// What a re-planning answers (alloc::ReplanResult without the solver's details).
+struct ReplanReport {
+  /// The combined allocation over every row (failed rows on the virtual task, committed rows
+  /// unchanged), exactly checked on the full problem; nullopt when infeasible.
+  std::optional<Allocation> allocation;
+  std::vector<TaskId> affected;                          ///< tasks whose (4) the failures broke
+  std::vector<alloc::ExactValue> residual_thresholds;    ///< P'_k; empty when none is affected
+  std::string message;
+};
+
 /// Re-planning hook (Remark 3): given the problem of this episode, the rows of failed robots and of
 /// robots committed to a TWTL task, and the current allocation in which every committed row puts
-/// mass 1 on the task that robot sampled, returns the new allocation (failed rows on the virtual
-/// task, committed rows unchanged) or nullopt when infeasible.
-using Replanner = std::function<std::optional<Allocation>(const AllocationProblem& problem,
-                                                          const alloc::ReplanRequest& request,
-                                                          const Allocation& current)>;
+/// mass 1 on the task that robot sampled, returns the new allocation or why there is none.
+using Replanner = std::function<ReplanReport(const AllocationProblem& problem,
+                                             const alloc::ReplanRequest& request,
+                                             const Allocation& current)>;
+
+/// Remark 3 on one episode's decision, the one place both loops (run_simulation, fleet's run_loop)
+/// call the replanner: rows of `failed` robots drop out, live robots whose role is a TWTL task are
+/// committed to it (their row becomes that task), the others are free. When the re-plan holds,
+/// decision.allocation becomes it. Adds the re-planning time to `record` and sets its `replanned`.
+/// O(N·K) plus the replanner.
+[[nodiscard]] ReplanRecord replan_episode(const Replanner& replanner, std::uint64_t episode,
+                                          AllocationDecision& decision,
+                                          const std::vector<RobotId>& failed,
+                                          const std::vector<Role>& role_of,
+                                          const std::vector<bool>& alive, EpisodeRecord& record);
 
 /// The paper's solver: alloc's stochastic mode (own interior point or Ipopt, per `base`),
 /// warm-started when a previous allocation is given; Optimal/Feasible answers (exactly verified by
@@ -128,7 +185,8 @@ using Replanner = std::function<std::optional<Allocation>(const AllocationProble
 /// exactly on the full problem; nullopt unless that check holds.
 [[nodiscard]] Replanner stochastic_replanner(alloc::SolveOptions base = {});
 
-/// Runs one iteration. Throws CoordinatorError when an allocation is infeasible with both bounds.
+/// Runs one iteration. When an allocation is infeasible with both bounds the run stops there:
+/// SimulationResult::stopped says why, the episodes so far are kept.
 [[nodiscard]] SimulationResult run_simulation(const SimulationSetup& setup,
                                               const SimulationOptions& options,
                                               const AllocationSolver& solver,

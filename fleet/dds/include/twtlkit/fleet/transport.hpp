@@ -20,6 +20,12 @@
 
 namespace twtlkit::fleet {
 
+/// What a transport found out about its robots while it waited for them (none in process).
+struct TransportEvents {
+  std::vector<fleet::FailureRecord> failed;    ///< robots that died or left (episode: the one owed)
+  std::vector<fleet::RestartRecord> rejoined;  ///< restarted robots back in the run
+};
+
 class Transport {
  public:
   virtual ~Transport() = default;
@@ -27,14 +33,19 @@ class Transport {
   /// Starts a run on every robot (RobotNode::begin_run).
   virtual void begin_run(const RunParameters& run) = 0;
 
-  /// Alg. 3 lines 2–3: the stats of the robots with alive[i], in robot order.
+  /// Alg. 3 lines 2–3: the stats of the robots with alive[i], in robot order. A transport whose
+  /// robots can fail for real leaves out those it found dead and may add rejoined ones; it reports
+  /// both in take_events().
   [[nodiscard]] virtual std::vector<fleet::RobotStats> stats(std::uint64_t episode,
                                                             const std::vector<bool>& alive) = 0;
 
   /// Alg. 3 line 7 and Alg. 2 lines 10–27: one assignment per robot that gets one (robot order),
-  /// the outcomes in the same order.
+  /// the outcomes in the same order (without the robots found dead meanwhile: take_events()).
   [[nodiscard]] virtual std::vector<fleet::EpisodeOutcome> execute(
       std::uint64_t episode, const std::vector<AssignmentMessage>& assignments) = 0;
+
+  /// Failures and rejoins found since the last call.
+  [[nodiscard]] virtual TransportEvents take_events() { return {}; }
 
   /// Whether commit/run are available: an episode with scripted failures (Remark 3) needs the
   /// robots' sampled tasks before it runs, to re-plan the failed robots' tasks.
