@@ -22,6 +22,7 @@
 #include "io.hpp"
 #include "launch.hpp"
 #include "plot_svg.hpp"
+#include "twtlkit/fleet/checkpoint.hpp"
 #include "twtlkit/fleet/dds/hosts.hpp"
 #include "twtlkit/fleet/loop.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
@@ -114,7 +115,8 @@ void register_coordinator(CLI::App& app, Context& context) {
   add_run_options(cmd, *req, *flags);
   add_dds_options(cmd, cf->dds, false);
   cmd->add_option("--robot-timeout", cf->robot_timeout,
-                  "seconds a robot may stay silent during a run before the run is aborted")
+                  "seconds a robot that owes a message may stay silent before it is out of the run (failed; "
+                  "the run goes on with the others, re-planned)")
       ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
   cmd->add_option("--startup-timeout", cf->startup_timeout,
@@ -135,7 +137,9 @@ void register_coordinator(CLI::App& app, Context& context) {
     req->threads = 1;  // one run at a time: the robots are processes
     req->progress_label = "coordinator";
     const fleet::dds::LogSink log = stderr_log("twtlkit coordinator: ");
-    req->run_case_one = [po = *po, cf, sha, log](const fleet::SimulationSetup& setup,
+    alloc::SolveOptions replan_options;
+    replan_options.local_solver = req->solver;
+    req->run_case_one = [po = *po, cf, sha, log, replan_options](const fleet::SimulationSetup& setup,
                                                  const fleet::CaseOneOptions& options,
                                                  const fleet::AllocationSolver& solver) {
       if (!setup.failures.empty())
@@ -156,9 +160,19 @@ void register_coordinator(CLI::App& app, Context& context) {
         fleet::CaseOneResult result = fleet::run_case_one(
             setup, options,
             [&](const fleet::SimulationOptions& so, const fleet::EpisodeCallback& cb,
-                const fleet::CertificateSink& sink) { return fleet::run_loop(setup, so, solver, link, {}, cb, sink); });
-        link.finish(true, "");
+                const fleet::CertificateSink& sink) {
+              // Robot processes that die are re-planned around (Remark 3, alloc::replan).
+              return fleet::run_loop(setup, so, solver, link, fleet::stochastic_replanner(replan_options), cb, sink);
+            });
+        link.finish(result.stopped.empty(), result.stopped);
         const fleet::dds::LinkCounters c = link.counters();
+        result.ignored_messages = {{"duplicate", c.duplicates},
+                                   {"stale episode", c.stale},
+                                   {"from an unaccepted sender", c.foreign}};
+        for (std::size_t r = 0; r < fleet::kRejectReasons; ++r)
+          result.ignored_messages.emplace_back(
+              std::string("rejected: ") + fleet::reject_reason_name(static_cast<fleet::RejectReason>(r)),
+              c.rejected.by_reason[r]);
         log(fmt::format("finished; messages ignored: {} duplicate, {} stale, {} from unaccepted "
                         "senders; {} assignments resent; {} rejected; {} claims refused",
                         c.duplicates, c.stale, c.foreign, c.resent_assignments, c.rejected.total(), c.refusals));
@@ -180,7 +194,13 @@ struct RobotFlags {
   std::vector<std::string> ids;
   std::optional<std::uint64_t> seed;
   double coordinator_timeout = 120;
+  std::string state_dir;  ///< checkpoints DIR/<robot id>.state (issue 11)
 };
+
+/// The checkpoint file of robot `id` in `dir`.
+std::filesystem::path state_file(const std::string& dir, const std::string& id) {
+  return std::filesystem::path(dir) / (id + ".state");
+}
 
 int run_robots(const RobotFlags& f) {
   std::string error;
@@ -245,13 +265,58 @@ int run_robots(const RobotFlags& f) {
   ro.coordinator_timeout = millis(f.coordinator_timeout);
   std::vector<fleet::dds::RobotReport> reports(nodes.size());
   const fleet::dds::LogSink log = stderr_log("twtlkit ");
+  // Checkpoints: every hosted robot's file is read (and refused when corrupted or foreign) before
+  // anything goes on the network; a checkpoint of the run the coordinator announces is resumed.
+  std::vector<std::optional<fleet::RobotCheckpoint>> saved(nodes.size());
+  std::vector<fleet::dds::RobotOptions> robot_options(nodes.size(), ro);
+  if (!f.state_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(f.state_dir, ec);
+    if (ec) {
+      std::cerr << "error: " << f.state_dir << ": cannot create directory: " << ec.message() << "\n";
+      return 2;
+    }
+    for (std::size_t j = 0; j < nodes.size(); ++j) {
+      const std::string path = state_file(f.state_dir, nodes[j].id()).string();
+      if (!std::filesystem::exists(path)) continue;
+      const std::optional<std::string> bytes = read_text(path, error);
+      if (!bytes) {
+        std::cerr << "error: " << error << "\n";
+        return 1;
+      }
+      fleet::CheckpointRead r = fleet::decode_checkpoint(*bytes, nodes[j].id(), ro.scenario_sha256);
+      if (!r.checkpoint) {
+        std::cerr << "error: " << path << ": checkpoint refused: " << r.error << "\n";
+        return 1;
+      }
+      saved[j] = std::move(r.checkpoint);
+    }
+    for (std::size_t j = 0; j < nodes.size(); ++j) {
+      robot_options[j].resume = [&saved, &log, j, id = nodes[j].id()](const std::string& run_id)
+          -> std::optional<fleet::RobotCheckpoint> {
+        std::optional<fleet::RobotCheckpoint> c = std::move(saved[j]);
+        saved[j].reset();  // used once: a later run starts fresh
+        if (c && c->run_id != run_id) {
+          log("robot " + id + ": its checkpoint is of run " + c->run_id + ", the coordinator runs " + run_id +
+              ": starting this run fresh");
+          return std::nullopt;
+        }
+        return c;
+      };
+      robot_options[j].checkpoint = [path = state_file(f.state_dir, nodes[j].id()).string()](
+                                        const fleet::RobotCheckpoint& c) {
+        std::string why;
+        if (!write_durable(path, fleet::encode_checkpoint(c), why)) throw std::runtime_error(why);
+      };
+    }
+  }
   try {
     fleet::dds::Participant participant(*po);
     std::vector<std::thread> threads;
     for (std::size_t j = 0; j < nodes.size(); ++j)
       threads.emplace_back([&, j] {
         try {
-          reports[j] = fleet::dds::run_robot(participant, nodes[j], expect, ro, log);
+          reports[j] = fleet::dds::run_robot(participant, nodes[j], expect, robot_options[j], log);
         } catch (const std::exception& e) {
           reports[j].exit = fleet::dds::RobotExit::Aborted;
           reports[j].detail = e.what();
@@ -265,8 +330,9 @@ int run_robots(const RobotFlags& f) {
   int rc = 0;
   for (std::size_t j = 0; j < nodes.size(); ++j) {
     const fleet::dds::RobotReport& r = reports[j];
-    log(fmt::format("robot {}: {} ({}); {} runs, {} episodes, {} retries, {} stale assignments, {} rejected",
+    log(fmt::format("robot {}: {} ({}); {} runs, {} episodes{}, {} retries, {} stale assignments, {} rejected",
                     nodes[j].id(), fleet::dds::robot_exit_name(r.exit), r.detail, r.runs, r.episodes,
+                    r.resumed ? fmt::format(" (resumed after episode {})", r.resumed_from) : std::string(),
                     r.retries, r.duplicates, r.rejected.total()));
     if (r.exit != fleet::dds::RobotExit::Finished) rc = 1;
   }
@@ -290,6 +356,9 @@ void register_robot(CLI::App& app, Context& context) {
                   "seconds without a word from the coordinator before giving up")
       ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
+  cmd->add_option("--state-dir", f->state_dir,
+                  "directory of the robots' checkpoints (<id>.state, written atomically after every "
+                  "episode); a robot started again with it resumes its run where it left off");
   cmd->callback([&context, f] { context.exit_code = run_robots(*f); });
 }
 
@@ -301,6 +370,7 @@ struct FleetFlags {
   double robot_timeout = 30;
   double startup_timeout = 60;
   double watchdog = 3600;
+  std::string state_dir;
 };
 
 int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
@@ -369,6 +439,7 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
                                   "--coordinator-timeout",
                                   fmt::format("{}", f.startup_timeout + f.robot_timeout + 30)};
     argv.insert(argv.end(), dds.begin(), dds.end());
+    if (!f.state_dir.empty()) argv.insert(argv.end(), {"--state-dir", f.state_dir});
     argv.push_back("--id");
     std::vector<std::string> ids;
     for (std::size_t i = first; i < std::min(robots.size(), first + k); ++i) ids.push_back(robots[i].id);
@@ -421,6 +492,7 @@ void register_fleet(CLI::App& app, Context& context) {
   cmd->add_option("--startup-timeout", f->startup_timeout, "passed to the coordinator")
       ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
+  cmd->add_option("--state-dir", f->state_dir, "passed to the robot processes (their checkpoints)");
   cmd->add_option("--watchdog", f->watchdog,
                   "seconds after which every process still running is stopped (SIGTERM, then SIGKILL)")
       ->check(CLI::Range(1.0, 7.0 * 86400.0))

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -168,6 +170,46 @@ bool write_text(const std::string& path, const std::string& content, bool overwr
     std::filesystem::remove(temporary, ec);
     return false;
   }
+  return true;
+}
+
+bool write_durable(const std::string& path, const std::string& content, std::string& error) {
+  // temporary file, write, fsync, rename over the old one, fsync the directory: after a crash at any
+  // point the path holds the old content or the new one, never a mix (POSIX rename is atomic).
+  const std::filesystem::path target(path);
+  const std::string temporary = path + ".tmp";
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    error = temporary + ": cannot open for writing: " + std::strerror(errno);
+    return false;
+  }
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = temporary + ": write error: " + std::strerror(errno);
+      ::close(fd);
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    error = temporary + ": fsync/close: " + std::strerror(errno);
+    return false;
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    error = path + ": rename: " + std::strerror(errno);
+    return false;
+  }
+  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0 || ::fsync(dfd) != 0) {
+    error = dir + ": fsync of the directory: " + std::strerror(errno);
+    if (dfd >= 0) ::close(dfd);
+    return false;
+  }
+  ::close(dfd);
   return true;
 }
 

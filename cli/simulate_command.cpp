@@ -159,6 +159,39 @@ nlohmann::json summary_json(const fleet::CaseOneResult& r) {
   }
   j["allocation_seconds_mean"] = r.allocation_seconds_mean;
   j["wall_seconds"] = r.wall_seconds;
+  // What happened to the robots and the messages (issue 11): failures, restarts, re-plans with
+  // their residual thresholds, messages ignored or rejected by reason, the stop.
+  auto robot = [&](fleet::RobotId i) { return r.robot_names.at(i.index()); };
+  nlohmann::json failures = nlohmann::json::array(), restarts = nlohmann::json::array(),
+                 replans = nlohmann::json::array();
+  for (const auto& run : r.runs)
+    for (const fleet::IterationEvents& ev : run.events) {
+      const char* bounds = fleet::bound_kind_name(run.bounds);
+      for (const fleet::FailureRecord& f : ev.failures)
+        failures.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"robot", robot(f.robot)},
+                            {"episode", f.episode}, {"cause", f.cause}});
+      for (const fleet::RestartRecord& x : ev.restarts)
+        restarts.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"robot", robot(x.robot)},
+                            {"episode", x.episode}, {"detail", x.detail}});
+      for (const fleet::ReplanRecord& p : ev.replans) {
+        nlohmann::json failed = nlohmann::json::array(), affected = nlohmann::json::array(),
+                       residual = nlohmann::json::object();
+        for (fleet::RobotId i : p.failed) failed.push_back(robot(i));
+        for (fleet::TaskId k : p.affected) affected.push_back(r.task_names.at(k.index()));
+        for (std::size_t k = 0; k < p.residual_thresholds.size(); ++k)
+          residual[r.task_names.at(k)] = p.residual_thresholds[k];
+        replans.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"episode", p.episode},
+                           {"failed", failed}, {"affected_tasks", affected}, {"residual_thresholds", residual},
+                           {"feasible", p.feasible}, {"executed", p.executed}, {"message", p.message}});
+      }
+    }
+  j["failures"] = failures;
+  j["restarts"] = restarts;
+  j["replans"] = replans;
+  nlohmann::json ignored = nlohmann::json::object();
+  for (const auto& [reason, count] : r.ignored_messages) ignored[reason] = count;
+  j["messages_ignored"] = ignored;
+  if (!r.stopped.empty()) j["stopped"] = r.stopped;
   return j;
 }
 
@@ -314,6 +347,9 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
     err << "error: " << certificate_error << "\n";
     return 2;
   }
+  // A run that stopped (the robots left cannot meet the thresholds): its results so far are still
+  // written and printed, and the exit code says it failed.
+  const int exit_code = result.stopped.empty() ? 0 : 1;
 
   std::string summary = fleet::case_one_summary(result);
   if (req.case_two) {
@@ -359,7 +395,8 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
     if (certificates_written) out << " (" << certificates_written << " certificates)";
     out << "\n";
   }
-  return 0;
+  if (exit_code != 0) err << "error: " << req.scenario_file << ": the run stopped: " << result.stopped << "\n";
+  return exit_code;
 }
 
 void add_run_options(CLI::App* cmd, SimulateRequest& req, RunFlags& flags) {

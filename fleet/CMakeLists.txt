@@ -9,6 +9,7 @@ twtlkit_module(fleet
     src/robot_agent.cpp
     src/coordinator.cpp
     src/static_bounds.cpp
+    src/checkpoint.cpp
     src/simulation.cpp
     src/case_study.cpp
   DEPS twtlkit::alloc

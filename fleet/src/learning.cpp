@@ -35,6 +35,13 @@ std::size_t QTable::slot(std::size_t s, std::uint32_t a) const {
   return offsets_[s] + a;
 }
 
+void QTable::set_entries(std::span<const double> values) {
+  if (values.size() != values_.size())
+    throw std::invalid_argument("QTable: " + std::to_string(values.size()) + " entries for a table of " +
+                                std::to_string(values_.size()));
+  values_.assign(values.begin(), values.end());
+}
+
 double QTable::max_q(std::size_t s) const {
   const std::uint32_t n = num_actions(s);
   if (n == 0) return 0.0;

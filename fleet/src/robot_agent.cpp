@@ -170,6 +170,46 @@ void RobotAgent::update_counts(std::size_t task, mdp::MdpState s0, bool satisfie
     confidence_[task][s0.index()] = confidence_lower_bound(n, ns, options_.confidence);
 }
 
+LearnedState RobotAgent::learned() const {
+  LearnedState out;
+  out.state = state_;
+  out.values = values_;
+  out.n = n_;
+  out.n_success = n_s_;
+  out.q.assign(q_.entries().begin(), q_.entries().end());
+  return out;
+}
+
+void RobotAgent::restore(const LearnedState& st) {
+  const std::string who = "RobotAgent " + std::to_string(robot_.value()) + ": restore: ";
+  const std::size_t k_count = num_tasks();
+  const std::size_t states = model_->grid->mdp.num_states();
+  if (!st.state.valid() || st.state.index() >= states)
+    throw std::invalid_argument(who + "current state outside the MDP");
+  if (st.values.size() != k_count || st.n.size() != k_count || st.n_success.size() != k_count)
+    throw std::invalid_argument(who + "the state has " + std::to_string(st.values.size()) +
+                                " tasks, the model " + std::to_string(k_count));
+  for (std::size_t k = 0; k < k_count; ++k) {
+    if (st.values[k].size() != values_[k].size() || st.n[k].size() != states ||
+        st.n_success[k].size() != states)
+      throw std::invalid_argument(who + "task " + std::to_string(k) + " has tables of the wrong size");
+    for (std::size_t s = 0; s < states; ++s)
+      if (st.n_success[k][s] > st.n[k][s])
+        throw std::invalid_argument(who + "task " + std::to_string(k) + ", state " + std::to_string(s) +
+                                    ": more successes than episodes");
+  }
+  q_.set_entries(st.q);
+  state_ = st.state;
+  values_ = st.values;
+  n_ = st.n;
+  n_s_ = st.n_success;
+  for (std::size_t k = 0; k < k_count; ++k)
+    for (std::size_t s = 0; s < states; ++s)
+      confidence_[k][s] = n_[k][s] >= options_.confidence.switch_after
+                              ? confidence_lower_bound(n_[k][s], n_s_[k][s], options_.confidence)
+                              : 0.0;
+}
+
 std::uint64_t RobotAgent::count(TaskId task, mdp::MdpState s) const {
   return n_.at(task.index()).at(s.index());
 }

@@ -30,6 +30,7 @@ twtlkit_test(fleet_dds_tests
     fleet_check_test.cpp
     fleet_bus_test.cpp
     fleet_loop_test.cpp
+    checkpoint_test.cpp
   DEPS twtlkit::fleet_dds twtlkit::mdp
   LABELS fleet)
 target_compile_definitions(fleet_dds_tests PRIVATE TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

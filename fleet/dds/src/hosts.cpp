@@ -62,9 +62,12 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
     last_sent = std::move(batch);
     last_send = Clock::now();
   };
+  bool started = false;  // the run's first stats went out
   auto start_if_ready = [&] {
-    if (accepted && node.in_run() && next_episode == 0 && last_sent.empty())
-      send({node.stats(0)});
+    if (accepted && node.in_run() && !started && next_episode < run.episodes) {
+      started = true;
+      send({node.stats(next_episode)});
+    }
   };
   auto leave = [&](RobotExit exit, std::string detail) {
     report.exit = exit;
@@ -124,22 +127,45 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
       run_id = got.envelope.run_id;
       run = *params;
       bus.expect_run(run_id);
-      node.begin_run(run);
-      ++report.runs;
       next_episode = 0;
+      std::optional<RobotCheckpoint> saved = options.resume ? options.resume(run_id) : std::nullopt;
+      if (saved) {
+        node.resume_run(run, *saved);
+        next_episode = saved->episodes_done;
+        report.resumed = true;
+        report.resumed_from = saved->episodes_done;
+        std::uint64_t n = 0, ns = 0;
+        for (std::size_t k = 0; k < saved->learned.n.size(); ++k)
+          for (std::size_t c = 0; c < saved->learned.n[k].size(); ++c) {
+            n += saved->learned.n[k][c];
+            ns += saved->learned.n_success[k][c];
+          }
+        say(log, me + ": resumed run " + run_id + " from its checkpoint after " +
+                     std::to_string(saved->episodes_done) + " episodes (sum n = " + std::to_string(n) +
+                     ", sum n_S = " + std::to_string(ns) + ", cell " +
+                     std::to_string(saved->learned.state.value()) + ")");
+      } else {
+        node.begin_run(run);
+      }
+      ++report.runs;
+      started = false;
       last_sent.clear();
       say(log, me + ": run " + run_id + " (" + fleet::bound_kind_name(run.bounds) + " bounds, iteration " +
                    std::to_string(run.iteration) + ", " + std::to_string(run.episodes) + " episodes)");
       start_if_ready();
     } else if (auto* a = std::get_if<AssignmentMessage>(&got.message)) {
       if (a->robot_id != node.id()) continue;  // another robot's (the topic carries all of them)
-      if (!node.in_run() || a->episode != next_episode || last_sent.empty()) {
+      // A later episode than the one awaited: this robot was out of the run (restarted) and the
+      // coordinator took it back at its next episode boundary.
+      if (!node.in_run() || a->episode < next_episode || last_sent.empty()) {
         ++report.duplicates;
         continue;
       }
+      next_episode = a->episode;
       OutcomeMessage outcome = node.execute(*a);
       ++report.episodes;
       ++next_episode;
+      if (options.checkpoint) options.checkpoint(node.checkpoint(run_id, next_episode, options.scenario_sha256));
       if (next_episode < run.episodes) send({std::move(outcome), node.stats(next_episode)});
       else send({std::move(outcome)});
     }
@@ -160,11 +186,19 @@ struct RobotLink::Impl {
   std::vector<std::string> claim;  ///< per robot: the accepted instance, empty if none
   std::uint64_t assigned_episode = 0;
   bool assignments_out = false;
-  std::vector<AssignmentMessage> last_assignments;
+  std::vector<std::optional<AssignmentMessage>> last_assignments;  ///< per robot, this episode's
   std::map<std::uint64_t, std::vector<std::optional<fleet::RobotStats>>> stats;
   std::map<std::uint64_t, std::vector<std::optional<fleet::EpisodeOutcome>>> outcomes;
   std::uint64_t current_episode = 0;  ///< nothing older is waited for
   LinkCounters counters;
+  // Robot failures and restarts (issue 11).
+  bool running = false;                      ///< a run is in progress
+  std::vector<bool> failed;                  ///< out of the run (died, left)
+  std::vector<Clock::time_point> last_heard; ///< last message of the claimed instance
+  std::vector<bool> rejoining;               ///< re-admitted, not yet back in an episode
+  std::vector<std::optional<StatsMessage>> rejoin_stats;  ///< its latest stats while rejoining
+  std::vector<std::optional<std::uint64_t>> rejoin_label; ///< its stats' episode, until it answered
+  TransportEvents events;
 
   Impl(Participant& p, Expectations e, LinkOptions o, LogSink l)
       : expect(e), options(std::move(o)), log(std::move(l)),
@@ -173,7 +207,14 @@ struct RobotLink::Impl {
                 std::move(e),
                 {},
                 {}}) {
-    claim.assign(expect.robot_ids.size(), {});
+    const std::size_t n = expect.robot_ids.size();
+    claim.assign(n, {});
+    last_assignments.assign(n, std::nullopt);
+    failed.assign(n, false);
+    last_heard.assign(n, Clock::now());
+    rejoining.assign(n, false);
+    rejoin_stats.assign(n, std::nullopt);
+    rejoin_label.assign(n, std::nullopt);
     std::random_device rd;
     char tag[24];
     std::snprintf(tag, sizeof tag, "%08x%08x", rd(), rd());
@@ -186,6 +227,21 @@ struct RobotLink::Impl {
     for (std::size_t i = 0; i < claim.size(); ++i)
       if (claim[i] == sender) return i;
     return std::nullopt;
+  }
+
+  /// Robot i is out of the run from the episode it owes a message for (the loop dates it).
+  void fail(std::size_t i, std::string cause) {
+    if (failed[i]) return;
+    failed[i] = true;
+    rejoining[i] = false;
+    rejoin_stats[i].reset();
+    rejoin_label[i].reset();
+    const std::string instance = claim[i];
+    claim[i].clear();  // whatever that instance still sends is foreign from now on
+    std::erase_if(status.accepted, [&](const RobotClaim& c) { return c.instance == instance; });
+    say(log, "coordinator: robot " + expect.robot_ids[i] + " FAILED: " + cause);
+    events.failed.push_back({RobotId(static_cast<std::uint32_t>(i)), current_episode, std::move(cause)});
+    publish_status();
   }
 
   void refuse(const std::string& id, const std::string& instance, RefusalReason reason,
@@ -205,6 +261,7 @@ struct RobotLink::Impl {
       if (expect.robot_ids[i] == p.robot_id) index = i;
     if (p.kind == PresenceKind::Leave) {
       if (index < claim.size() && claim[index] == env.sender) {
+        if (running) return fail(index, "left during the run");
         claim[index].clear();
         std::erase_if(status.accepted, [&](const RobotClaim& c) { return c.instance == env.sender; });
         say(log, "coordinator: robot " + p.robot_id + " left");
@@ -224,8 +281,16 @@ struct RobotLink::Impl {
       return refuse(p.robot_id, env.sender, RefusalReason::DuplicateId,
                     "robot " + p.robot_id + " is already run by " + claim[index]);
     claim[index] = env.sender;
+    last_heard[index] = Clock::now();
     status.accepted.push_back({p.robot_id, env.sender});
-    say(log, "coordinator: accepted robot " + p.robot_id + " (" + env.sender + ")");
+    if (running && failed[index]) {
+      // A restarted robot process: back in the run at the next episode boundary, once its stats
+      // (from its checkpoint, or fresh) have arrived.
+      rejoining[index] = true;
+      say(log, "coordinator: robot " + p.robot_id + " is back (" + env.sender + "); it rejoins at the next episode");
+    } else {
+      say(log, "coordinator: accepted robot " + p.robot_id + " (" + env.sender + ")");
+    }
     publish_status();
   }
 
@@ -262,49 +327,78 @@ struct RobotLink::Impl {
       return true;
     }
     Received& got = std::get<Received>(*in);
+    if (std::optional<std::size_t> i = robot_of(got.envelope.sender)) last_heard[*i] = Clock::now();
     if (auto* p = std::get_if<RobotPresence>(&got.message)) {
       on_presence(got.envelope, *p);
     } else if (auto* s = std::get_if<StatsMessage>(&got.message)) {
-      // A repeated stats of the episode already assigned: the robot missed its assignment.
       const std::size_t robot = s->stats.robot.index();
-      if (assignments_out && s->episode == assigned_episode && robot < claim.size() &&
-          claim[robot] == got.envelope.sender) {
+      const bool claimed = robot < claim.size() && claim[robot] == got.envelope.sender;
+      if (claimed && rejoining[robot]) {  // kept until the next episode boundary
+        rejoin_stats[robot] = std::move(*s);
+        return true;
+      }
+      // A repeated stats of the episode already assigned (or, for a robot that just rejoined, of
+      // the episode its stats were labelled with): the robot missed its assignment.
+      const bool repeat = claimed && (s->episode == assigned_episode || rejoin_label[robot] == s->episode);
+      if (assignments_out && repeat && last_assignments[robot]) {
         ++counters.resent_assignments;
-        bus.publish(run_id, last_assignments.at(robot));
+        bus.publish(run_id, *last_assignments[robot]);
         return true;
       }
       if (auto* cell = slot(stats, got.envelope, s->stats.robot, s->episode)) *cell = std::move(s->stats);
     } else if (auto* o = std::get_if<OutcomeMessage>(&got.message)) {
-      if (auto* cell = slot(outcomes, got.envelope, o->outcome.robot, o->episode)) *cell = o->outcome;
+      if (auto* cell = slot(outcomes, got.envelope, o->outcome.robot, o->episode)) {
+        *cell = o->outcome;
+        if (o->outcome.robot.index() < claim.size()) rejoin_label[o->outcome.robot.index()].reset();
+      }
     }
     return true;
   }
 
-  /// Waits until `table[episode]` is complete; FleetError naming the silent robots otherwise.
+  /// Waits until `table[episode]` holds an entry of every robot in `waiting`; a robot that stays
+  /// silent for the robot timeout (counted from the start of the wait or its last message, whichever
+  /// is later) is declared failed and no longer waited for. Returns the entries, robot order.
   template <typename T>
   std::vector<T> gather(std::map<std::uint64_t, std::vector<std::optional<T>>>& table,
-                        std::uint64_t episode, const char* what) {
-    auto last_progress = Clock::now();
+                        std::uint64_t episode, std::vector<bool> waiting, const char* what) {
+    const auto start = Clock::now();
     for (;;) {
       auto& row = table[episode];
       if (row.empty()) row.resize(claim.size());
-      std::vector<std::string> missing;
-      for (std::size_t i = 0; i < row.size(); ++i)
-        if (!row[i]) missing.push_back(expect.robot_ids[i]);
-      if (missing.empty()) break;
+      bool missing = false;
       const auto now = Clock::now();
-      if (now - last_progress > options.robot_timeout)
-        throw FleetError("no " + std::string(what) + " for episode " + std::to_string(episode) +
-                         " from robot(s) " + names(missing) + " within " +
-                         std::to_string(options.robot_timeout.count() / 1000.0) + " s");
-      if (pump(now + 200ms)) last_progress = Clock::now();
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        if (!waiting[i] || row[i]) continue;
+        if (failed[i]) {  // left meanwhile
+          waiting[i] = false;
+          continue;
+        }
+        const auto since = std::max(start, last_heard[i]);
+        if (now - since > options.robot_timeout) {
+          fail(i, fmt_silence(what, episode, now - last_heard[i]));
+          waiting[i] = false;
+          continue;
+        }
+        missing = true;
+      }
+      if (!missing) break;
+      pump(now + 50ms);
     }
     std::vector<T> out;
     auto& row = table[episode];
-    out.reserve(row.size());
-    for (auto& cell : row) out.push_back(std::move(*cell));
+    for (std::size_t i = 0; i < row.size(); ++i)
+      if (waiting[i] && row[i]) out.push_back(std::move(*row[i]));
     table.erase(episode);
     return out;
+  }
+
+  std::string fmt_silence(const char* what, std::uint64_t episode, Clock::duration silent) const {
+    char text[200];
+    std::snprintf(text, sizeof text, "no %s for episode %llu; silent for %.2f s (robot timeout %.2f s)", what,
+                  static_cast<unsigned long long>(episode),
+                  std::chrono::duration<double>(silent).count(),
+                  static_cast<double>(options.robot_timeout.count()) / 1000.0);
+    return text;
   }
 };
 
@@ -357,6 +451,14 @@ void RobotLink::begin_run(const RunParameters& run) {
   m.outcomes.clear();
   m.current_episode = 0;
   m.assignments_out = false;
+  m.running = true;
+  m.events = {};
+  // Robots that failed in an earlier run are out of this one from its start.
+  for (std::size_t i = 0; i < m.failed.size(); ++i) {
+    m.last_heard[i] = Clock::now();
+    if (m.failed[i])
+      m.events.failed.push_back({RobotId(static_cast<std::uint32_t>(i)), 0, "failed in an earlier run"});
+  }
   m.bus.publish(m.run_id, announced);
   m.status.phase = RunPhase::Running;
   m.status.episode = 0;
@@ -365,29 +467,62 @@ void RobotLink::begin_run(const RunParameters& run) {
 
 std::vector<fleet::RobotStats> RobotLink::stats(std::uint64_t episode, const std::vector<bool>& alive) {
   Impl& m = *impl_;
-  if (std::find(alive.begin(), alive.end(), false) != alive.end())
-    throw std::logic_error("RobotLink::stats: scripted failures are not run over DDS");
   m.current_episode = episode;
-  return m.gather(m.stats, episode, "stats");
+  // Rejoining robots whose stats have arrived are back from this episode on.
+  for (std::size_t i = 0; i < m.claim.size(); ++i) {
+    if (!m.rejoining[i] || !m.rejoin_stats[i]) continue;
+    StatsMessage s = std::move(*m.rejoin_stats[i]);
+    m.rejoin_stats[i].reset();
+    m.rejoining[i] = false;
+    m.failed[i] = false;
+    m.rejoin_label[i] = s.episode;
+    auto& row = m.stats[episode];
+    if (row.empty()) row.resize(m.claim.size());
+    row[i] = std::move(s.stats);
+    const std::string detail = "its stats are those after its own episode count " + std::to_string(s.episode);
+    say(m.log, "coordinator: robot " + m.expect.robot_ids[i] + " rejoins at episode " + std::to_string(episode) +
+                   " (" + detail + ")");
+    m.events.rejoined.push_back({RobotId(static_cast<std::uint32_t>(i)), episode, detail});
+  }
+  std::vector<bool> waiting(m.claim.size());
+  for (std::size_t i = 0; i < waiting.size(); ++i) {
+    const bool back = !m.events.rejoined.empty() &&
+                      std::any_of(m.events.rejoined.begin(), m.events.rejoined.end(),
+                                  [&](const fleet::RestartRecord& r) { return r.robot.index() == i; });
+    waiting[i] = !m.failed[i] && (alive.at(i) || back);
+  }
+  return m.gather(m.stats, episode, std::move(waiting), "stats");
 }
 
 std::vector<fleet::EpisodeOutcome> RobotLink::execute(std::uint64_t episode,
                                                       const std::vector<AssignmentMessage>& assignments) {
   Impl& m = *impl_;
-  if (assignments.size() != m.claim.size())
-    throw std::invalid_argument("RobotLink::execute: " + std::to_string(assignments.size()) +
-                                " assignments for " + std::to_string(m.claim.size()) + " robots");
-  m.last_assignments = assignments;
+  std::vector<bool> waiting(m.claim.size(), false);
+  for (auto& a : m.last_assignments) a.reset();
+  for (const AssignmentMessage& a : assignments) {
+    if (a.robot_index >= m.claim.size())
+      throw std::invalid_argument("RobotLink::execute: assignment for robot index " +
+                                  std::to_string(a.robot_index));
+    waiting[a.robot_index] = true;
+    m.last_assignments[a.robot_index] = a;
+  }
   m.assigned_episode = episode;
   m.assignments_out = true;
   for (const AssignmentMessage& a : assignments) m.bus.publish(m.run_id, a);
-  std::vector<fleet::EpisodeOutcome> out = m.gather(m.outcomes, episode, "outcome");
+  std::vector<fleet::EpisodeOutcome> out = m.gather(m.outcomes, episode, std::move(waiting), "outcome");
   m.assignments_out = false;
+  return out;
+}
+
+TransportEvents RobotLink::take_events() {
+  TransportEvents out = std::move(impl_->events);
+  impl_->events = {};
   return out;
 }
 
 void RobotLink::finish(bool ok, const std::string& message) {
   Impl& m = *impl_;
+  m.running = false;
   m.status.phase = ok ? RunPhase::Finished : RunPhase::Aborted;
   m.status.message = message;
   m.publish_status();

@@ -74,7 +74,8 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
   };
   for (std::uint64_t e = 0; e < options.episodes; ++e) {
     const std::vector<RobotStats> stats = transport.stats(e, alive);  // Alg. 3 lines 2–3
-    (void)take_events(e);  // failed before sending their stats: allocated nothing from e on
+    // Failed before sending their stats: allocated nothing from e on.
+    const std::vector<RobotId> gone = take_events(e);
     if (stats.empty()) {
       result.stopped = "episode " + std::to_string(e) + ": no robot is left";
       break;
@@ -85,6 +86,19 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
     } catch (const CoordinatorError& error) {
       result.stopped = "episode " + std::to_string(e) + ": " + error.what();
       break;
+    }
+    if (!gone.empty()) {
+      // Nothing of episode e was committed when these robots were found dead, so Remark 3's
+      // re-planning is the allocation itself among the robots left: residual thresholds = P_k.
+      ReplanRecord replan;
+      replan.episode = e;
+      replan.failed = gone;
+      for (const alloc::Task& t : decision.problem.tasks) replan.residual_thresholds.push_back(t.threshold.text);
+      replan.feasible = replan.executed = true;
+      replan.message = "allocated among the " + std::to_string(stats.size()) + " robot(s) left before episode " +
+                       std::to_string(e) + " (nothing committed yet: the residual thresholds are the P_k), " +
+                       bound_kind_name(decision.used) + " bounds";
+      result.replans.push_back(std::move(replan));
     }
     EpisodeRecord rec;
     rec.satisfied.assign(k_count, 0);

@@ -1,6 +1,7 @@
 // One robot's side of the loop as a message handler (robot_node.hpp).
 #include "twtlkit/fleet/robot_node.hpp"
 
+#include <sstream>
 #include <stdexcept>
 
 namespace twtlkit::fleet {
@@ -15,6 +16,32 @@ void RobotNode::begin_run(const RunParameters& run) {
   agent_.emplace(RobotId(index_), model_, start_, run.agent);
   committed_.reset();
   stream_ = mdp::make_stream(run.seed, run.iteration, index_);
+}
+
+void RobotNode::resume_run(const RunParameters& run, const RobotCheckpoint& c) {
+  if (c.robot_id != id_ || c.robot_index != index_)
+    throw std::invalid_argument("RobotNode " + id_ + ": the checkpoint is robot " + c.robot_id + "'s");
+  begin_run(run);
+  agent_->restore(c.learned);
+  std::istringstream in(c.stream);
+  if (!(in >> stream_)) throw std::invalid_argument("RobotNode " + id_ + ": unreadable random stream state");
+}
+
+RobotCheckpoint RobotNode::checkpoint(const std::string& run_id, std::uint64_t episodes_done,
+                                      const std::string& scenario_sha256) const {
+  if (!agent_ || committed_)
+    throw std::logic_error("RobotNode " + id_ + ": checkpoint outside a run or inside an episode");
+  RobotCheckpoint c;
+  c.robot_id = id_;
+  c.robot_index = index_;
+  c.scenario_sha256 = scenario_sha256;
+  c.run_id = run_id;
+  c.episodes_done = episodes_done;
+  c.learned = agent_->learned();
+  std::ostringstream out;
+  out << stream_;
+  c.stream = out.str();
+  return c;
 }
 
 StatsMessage RobotNode::stats(std::uint64_t episode) const {

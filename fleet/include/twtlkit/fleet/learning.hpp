@@ -58,6 +58,10 @@ class QTable {
   [[nodiscard]] double max_q(std::size_t s) const;
   /// The lowest-index action with maximal Q (the deterministic greedy policy π(s) of line 9/24).
   [[nodiscard]] std::uint32_t greedy(std::size_t s) const;
+  /// Every entry, state by state (CSR order), for checkpoints.
+  [[nodiscard]] std::span<const double> entries() const { return values_; }
+  /// Replaces every entry; std::invalid_argument unless `values` has entries().size() of them.
+  void set_entries(std::span<const double> values);
 
  private:
   [[nodiscard]] std::size_t slot(std::size_t s, std::uint32_t a) const;

@@ -90,6 +90,19 @@ struct RobotModel {
 
 // ---------------------------------------------------------------- the agent
 
+/// Everything a robot has learned, as plain values (checkpoint.hpp writes it): the current cell,
+/// TD(0) values per task and product state, the counts n and n_S per task and MDP state (the initial
+/// product state of a cell), the Q-table entries. The confidence bounds are not part of it: they are
+/// a function of the counts and the options, recomputed on restore.
+struct LearnedState {
+  mdp::MdpState state;
+  std::vector<std::vector<double>> values;        ///< [k][product state]
+  std::vector<std::vector<std::uint64_t>> n;      ///< [k][mdp state]
+  std::vector<std::vector<std::uint64_t>> n_success;
+  std::vector<double> q;                          ///< QTable::entries()
+  friend bool operator==(const LearnedState&, const LearnedState&) = default;
+};
+
 class RobotAgent {
  public:
   /// `start` is the robot's initial MDP state s0. Throws std::invalid_argument when the model has
@@ -118,6 +131,11 @@ class RobotAgent {
 
   /// execute() of Alg. 2: sample_task then run_episode.
   EpisodeOutcome execute(const Assignment& assignment, mdp::Rng& rng);
+
+  /// The learned state, and its restore (std::invalid_argument when its shape is not this robot
+  /// model's or a count is inconsistent, n_S > n). O(size of the state).
+  [[nodiscard]] LearnedState learned() const;
+  void restore(const LearnedState& state);
 
   // Read access for tests and reports.
   [[nodiscard]] std::span<const double> values(TaskId task) const { return values_.at(task.index()); }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "twtlkit/fleet/checkpoint.hpp"
 #include "twtlkit/fleet/protocol.hpp"
 #include "twtlkit/fleet/robot_agent.hpp"
 #include "twtlkit/mdp/random.hpp"
@@ -31,6 +32,16 @@ class RobotNode {
   /// make_stream(run.seed, run.iteration, index).
   void begin_run(const RunParameters& run);
   [[nodiscard]] bool in_run() const { return agent_.has_value(); }
+
+  /// Resumes a run from a checkpoint of this robot (issue 11): the run's learning options, the
+  /// learned state and the stream position of the checkpoint, exactly. Throws std::invalid_argument
+  /// when the checkpoint is another robot's or does not fit the robot's model.
+  void resume_run(const RunParameters& run, const RobotCheckpoint& checkpoint);
+
+  /// The checkpoint of the run in progress after `episodes_done` episodes (std::logic_error
+  /// outside a run or with a task committed but not run).
+  [[nodiscard]] RobotCheckpoint checkpoint(const std::string& run_id, std::uint64_t episodes_done,
+                                           const std::string& scenario_sha256) const;
 
   /// Alg. 2 stats() before episode `episode`. Throws std::logic_error outside a run.
   [[nodiscard]] StatsMessage stats(std::uint64_t episode) const;

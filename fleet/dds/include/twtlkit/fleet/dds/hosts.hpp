@@ -43,6 +43,12 @@ struct RobotOptions {
   std::chrono::milliseconds retry{500};
   /// Give up when the coordinator has said nothing for this long.
   std::chrono::milliseconds coordinator_timeout{60000};
+  /// Robot restart (issue 11): asked when a run starts; a checkpoint of that run (run id) makes the
+  /// robot resume from it (RobotNode::resume_run) and rejoin at the coordinator's next episode.
+  std::function<std::optional<RobotCheckpoint>(const std::string& run_id)> resume;
+  /// Called after every episode, before its outcome is sent, with the checkpoint of the robot then
+  /// (so that what the coordinator counts is on disk first); an exception ends the robot (Aborted).
+  std::function<void(const RobotCheckpoint&)> checkpoint;
 };
 
 enum class RobotExit { Finished, Refused, Aborted, TimedOut, SeedMismatch };
@@ -55,6 +61,8 @@ struct RobotReport {
   std::uint64_t episodes = 0;
   std::uint64_t retries = 0;      ///< repeated stats/outcomes
   std::uint64_t duplicates = 0;   ///< assignments ignored as already executed / stale
+  std::uint64_t resumed_from = 0; ///< episodes done according to the checkpoint resumed (0: none)
+  bool resumed = false;
   RejectionCounts rejected;
 };
 
@@ -68,7 +76,10 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
 struct LinkOptions {
   std::string scenario_sha256;
   std::chrono::milliseconds startup_timeout{60000};  ///< for every robot to announce itself
-  std::chrono::milliseconds robot_timeout{30000};    ///< silence of a robot that stops the run
+  /// Silence of a robot that owes a message after which it is out of the run (a robot waiting for
+  /// an answer repeats its last message every RobotOptions::retry, so a live one is never silent
+  /// that long; keep it well above the retry interval).
+  std::chrono::milliseconds robot_timeout{30000};
   std::chrono::milliseconds heartbeat{1000};          ///< status republished while waiting
   std::chrono::milliseconds linger{3000};            ///< waiting for robots to leave at the end
 };
@@ -99,15 +110,20 @@ class RobotLink final : public Transport {
   void begin_run(const RunParameters& run) override;
   [[nodiscard]] const std::string& run_id() const;
 
-  /// Every robot's stats for `episode`, in robot order (every robot must be alive: robots do not
-  /// fail by script over DDS). Throws FleetError naming the robots that stayed silent for the
-  /// robot timeout.
+  /// The stats for `episode` of every live robot (alive[i] and not found dead), in robot order,
+  /// plus those of restarted robots re-admitted since (they rejoin here). A robot is found dead by
+  /// a missed deadline: it owes its stats and has sent nothing for the robot timeout (counted from
+  /// the start of the wait or its last message, whichever is later) — or it announced that it
+  /// leaves. It is then out of the run (take_events), and its instance's messages are foreign.
   [[nodiscard]] std::vector<fleet::RobotStats> stats(std::uint64_t episode,
                                                     const std::vector<bool>& alive) override;
 
-  /// Sends one assignment per robot (robot order) and returns every robot's outcome, robot order.
+  /// Sends the assignments and returns the outcomes of the robots that answered, robot order;
+  /// robots found dead meanwhile (as for stats) are left out and reported by take_events.
   [[nodiscard]] std::vector<fleet::EpisodeOutcome> execute(
       std::uint64_t episode, const std::vector<AssignmentMessage>& assignments) override;
+
+  [[nodiscard]] TransportEvents take_events() override;
 
   /// Status FINISHED (ok) or ABORTED (message), then waits (bounded) for the robots to leave.
   void finish(bool ok, const std::string& message);
