@@ -116,7 +116,7 @@ std::string shortfall(const AllocationProblem& problem) {
     return out;
   for (std::size_t k = 0; k < problem.num_tasks(); ++k) {
     char part[128];
-    std::snprintf(part, sizeof part, " %s %.6g of P = %s", problem.tasks[k].name.c_str(),
+    std::snprintf(part, sizeof part, "%s %s %.6g (P = %s)", k ? "," : "", problem.tasks[k].name.c_str(),
                   report.max_probability.at(k), problem.tasks[k].threshold.text.c_str());
     out += part;
   }

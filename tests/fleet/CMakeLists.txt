@@ -70,3 +70,15 @@ target_compile_definitions(fleet_process_tests PRIVATE TWTLKIT_SOURCE_DIR="${PRO
   TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
 add_dependencies(fleet_process_tests twtlkit)
+
+# The fleet survives faults (issue 11): robot processes killed with SIGKILL mid-run (by their own
+# PIDs), restarted from their checkpoints; a run whose robots left cannot meet the thresholds stops.
+twtlkit_test(fleet_fault_tests
+  SOURCES fleet_fault_test.cpp ${PROJECT_SOURCE_DIR}/cli/launch.cpp
+  DEPS nlohmann_json::nlohmann_json
+  LABELS fleet)
+target_include_directories(fleet_fault_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
+add_dependencies(fleet_fault_tests twtlkit)

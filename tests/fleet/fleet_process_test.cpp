@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "launch.hpp"
+#include "process_test_util.hpp"
 
 namespace twtlkit::cli {
 namespace {
@@ -21,53 +22,6 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-
-const std::string kTwtlkit = TWTLKIT_EXECUTABLE;
-const std::string kCase1 = std::string(TWTLKIT_SOURCE_DIR) + "/specs/paper-case1.yaml";
-const std::string kSmall = std::string(TWTLKIT_FLEET_TEST_DATA) + "/small.yaml";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// A fresh scratch directory for one test.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(TWTLKIT_BINARY_DIR) / "work-process" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-/// Starts twtlkit with `args`, stdout and stderr to `log`.
-Child start(const std::string& name, std::vector<std::string> args, const fs::path& log) {
-  Child c;
-  c.name = name;
-  c.log = log.string();
-  args.insert(args.begin(), kTwtlkit);
-  std::string error;
-  if (!spawn(c, args, error)) throw std::runtime_error(error);
-  return c;
-}
-
-/// Runs twtlkit to the end (bounded): its exit code, output in `log`.
-int run(const std::vector<std::string>& args, const fs::path& log, std::chrono::seconds limit = 240s) {
-  std::vector<Child> c{start("twtlkit", args, log)};
-  supervise(c, Clock::now() + limit, 3s, 0, 0ms);
-  return c[0].killed ? -1 : c[0].exit_code.value_or(-1);
-}
-
-/// Waits (bounded) until `file` contains `text`.
-bool wait_for(const fs::path& file, const std::string& text, std::chrono::seconds limit = 60s) {
-  const auto deadline = Clock::now() + limit;
-  while (Clock::now() < deadline) {
-    if (slurp(file).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
 
 /// The run outputs of two directories are the same: CSVs byte by byte, certificates as JSON with
 /// the solver's wall time (not a number of the run) left out.
@@ -89,16 +43,6 @@ void expect_same_results(const fs::path& a, const fs::path& b, bool certificates
     ++n;
   }
   EXPECT_GE(n, 5u);  // static-bounds.json and 2 bound kinds x 2 episodes
-}
-
-std::vector<std::string> dds(const std::string& fleet, int domain) {
-  return {"--fleet", fleet, "--domain", std::to_string(domain)};
-}
-
-template <typename... V>
-std::vector<std::string> cat(std::vector<std::string> a, const V&... more) {
-  (a.insert(a.end(), more.begin(), more.end()), ...);
-  return a;
 }
 
 const std::vector<std::string> kRun{"--episodes", "25", "--iterations", "1", "--seed", "3"};

@@ -1,0 +1,170 @@
+// The fleet survives faults (issue 11), as processes on loopback: a robot process killed with
+// SIGKILL mid-run is found dead within --robot-timeout, recorded failed from the episode it owed,
+// re-planned around, and the run goes on; restarted with its --state-dir it resumes from its last
+// checkpoint (its counts exactly those of the file) and rejoins at the next episode boundary; every
+// certificate written meanwhile audits VALID. When the robots left cannot meet the thresholds even
+// with the static bounds, the coordinator stops with the tasks and exits 1, results so far written.
+// Every process is bounded by its own timeouts and this test's watchdog (own PIDs only).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <regex>
+
+#include "process_test_util.hpp"
+
+namespace twtlkit::cli {
+namespace {
+
+const std::string kTight = std::string(TWTLKIT_FLEET_TEST_DATA) + "/small-tight.yaml";
+
+/// The value of the "KEY v" line of a checkpoint, -1 if none.
+long long checkpoint_number(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + " ", 0) == 0) return std::stoll(line.substr(key.size() + 1));
+  return -1;
+}
+
+/// Σ of every count on the "KEY k size v…" lines of a checkpoint (read here independently of the
+/// library's decoder).
+unsigned long long checkpoint_sum(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  unsigned long long sum = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream w(line);
+    std::string k;
+    std::size_t task = 0, size = 0;
+    if (!(w >> k) || k != key || !(w >> task >> size)) continue;
+    for (std::size_t i = 0; i < size; ++i) {
+      unsigned long long x = 0;
+      w >> x;
+      sum += x;
+    }
+  }
+  return sum;
+}
+
+/// Waits (bounded) until robot `id`'s checkpoint in `dir` says at least `episodes`.
+bool wait_for_checkpoint(const fs::path& dir, const std::string& id, long long episodes) {
+  const auto deadline = Clock::now() + 60s;
+  while (Clock::now() < deadline) {
+    if (checkpoint_number(slurp(dir / (id + ".state")), "episodes") >= episodes) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+int audit(const fs::path& certificate, const fs::path& log) { return run({"audit", certificate.string()}, log, 60s); }
+
+TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
+  const fs::path dir = scratch("kill-restart");
+  const fs::path state = dir / "state";
+  const auto fleet = dds("faults_kill", 170);
+  const double timeout = 2.0;
+  std::vector<Child> children;
+  children.push_back(start("coordinator",
+                           cat({"coordinator", kSmall, "--episodes", "600", "--iterations", "1", "--bounds", "adaptive",
+                                "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25"},
+                               fleet),
+                           dir / "coordinator.log"));
+  for (const char* id : {"d1", "g1", "g2"})
+    children.push_back(start(id, cat({"robot", kSmall, "--id", id, "--state-dir", state.string(),
+                                      "--coordinator-timeout", "60"}, fleet),
+                             dir / (std::string(id) + ".log")));
+  ASSERT_TRUE(wait_for_checkpoint(state, "g2", 80)) << slurp(dir / "coordinator.log");
+  ASSERT_EQ(kill(children[3].pid, SIGKILL), 0);  // g2, by its own PID
+  const auto killed_at = Clock::now();
+  ASSERT_TRUE(wait_for(dir / "coordinator.log", "robot g2 FAILED", 30s)) << slurp(dir / "coordinator.log");
+  const double latency = std::chrono::duration<double>(Clock::now() - killed_at).count();
+  std::cout << "detection latency " << latency << " s (robot timeout " << timeout << " s)\n";
+  RecordProperty("detection_latency_seconds", std::to_string(latency));
+  // Silence counts from g2's last message, sent at most a retry interval (0.5 s) before the kill.
+  EXPECT_GE(latency, timeout - 0.6);
+  EXPECT_LE(latency, timeout + 1.5);  // + the coordinator's polling and a loaded machine
+
+  // What the restarted robot must resume: the file as the killed process left it.
+  const std::string saved = slurp(state / "g2.state");
+  const long long done = checkpoint_number(saved, "episodes");
+  children.push_back(start("g2 again", cat({"robot", kSmall, "--id", "g2", "--state-dir", state.string(),
+                                            "--coordinator-timeout", "60"}, fleet),
+                           dir / "g2-again.log"));
+  supervise(children, Clock::now() + 120s, 3s, 0, 20s);
+  EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
+  EXPECT_EQ(children[1].exit_code, 0) << slurp(dir / "d1.log");
+  EXPECT_EQ(children[2].exit_code, 0) << slurp(dir / "g1.log");
+  EXPECT_EQ(children[3].exit_code, 128 + SIGKILL);
+  EXPECT_EQ(children[4].exit_code, 0) << slurp(dir / "g2-again.log");
+
+  // Failure at the episode g2 owed: the one after its last checkpoint's, or the one whose outcome
+  // it had not sent yet (the checkpoint goes to disk before the outcome goes out).
+  const std::string summary = slurp(dir / "out/summary.txt");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(summary, m, std::regex("failure: robot g2 from episode (\\d+): no (stats|outcome)")))
+      << summary;
+  const long long failed_at = std::stoll(m[1]);
+  EXPECT_TRUE(failed_at == done || failed_at == done - 1) << failed_at << " vs checkpoint " << done;
+  EXPECT_NE(summary.find("re-plan of episode " + std::to_string(failed_at) + " (failed: g2)"), std::string::npos)
+      << summary;
+  ASSERT_TRUE(std::regex_search(summary, m, std::regex("restart: robot g2 back from episode (\\d+)"))) << summary;
+  EXPECT_GT(std::stoll(m[1]), failed_at);
+  // The restarted process resumed exactly the file's counts (summed here from the file itself).
+  const std::string again = slurp(dir / "g2-again.log");
+  EXPECT_NE(again.find("from its checkpoint after " + std::to_string(done) + " episodes (sum n = " +
+                       std::to_string(checkpoint_sum(saved, "n")) + ", sum n_S = " +
+                       std::to_string(checkpoint_sum(saved, "n_success")) + ","),
+            std::string::npos)
+      << again << "\n" << saved.substr(0, 400);
+  // Its last checkpoint is that of the run's end, and it learned on from the resumed counts.
+  const std::string final_state = slurp(state / "g2.state");
+  EXPECT_EQ(checkpoint_number(final_state, "episodes"), 600);
+  EXPECT_GE(checkpoint_sum(final_state, "n"), checkpoint_sum(saved, "n"));
+
+  // Every certificate of the run audits VALID, those around the failure included.
+  std::size_t audited = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out/certificates")) {
+    if (e.path().filename() == "static-bounds.json") continue;
+    const fs::path log = dir / ("audit-" + e.path().stem().string() + ".log");
+    EXPECT_EQ(audit(e.path(), log), 0) << slurp(log);
+    EXPECT_NE(slurp(log).find("VALID"), std::string::npos) << slurp(log);
+    ++audited;
+  }
+  EXPECT_EQ(audited, 24u);  // episodes 0, 25, …, 575
+}
+
+TEST(FleetFaults, RobotsLeftBelowTheThresholdsStopTheRunWithAReport) {
+  const fs::path dir = scratch("kill-stop");
+  const auto fleet = dds("faults_stop", 171);
+  std::vector<Child> children;
+  children.push_back(start("coordinator",
+                           cat({"coordinator", kTight, "--episodes", "400", "--iterations", "1", "--bounds", "static",
+                                "--robot-timeout", "1.5", "--out", (dir / "out").string(), "--format", "json"},
+                               fleet),
+                           dir / "coordinator.log"));
+  for (const char* id : {"d1", "g1", "g2"})
+    children.push_back(start(id, cat({"robot", kTight, "--id", id, "--state-dir", (dir / "state").string(),
+                                      "--coordinator-timeout", "60"}, fleet),
+                             dir / (std::string(id) + ".log")));
+  ASSERT_TRUE(wait_for_checkpoint(dir / "state", "d1", 40)) << slurp(dir / "coordinator.log");
+  ASSERT_EQ(kill(children[1].pid, SIGKILL), 0);  // the drone d1
+  supervise(children, Clock::now() + 90s, 3s, 0, 20s);
+  const std::string log = slurp(dir / "coordinator.log");
+  EXPECT_EQ(children[0].exit_code, 1) << log;
+  EXPECT_NE(log.find("the run stopped: static bounds, iteration 0, episode "), std::string::npos) << log;
+  EXPECT_NE(log.find("allocation infeasible with the static lower bounds (Assumption 2 fails) for the 2 robot(s) left"),
+            std::string::npos)
+      << log;
+  // The results so far are written, the stop and the failure in them.
+  for (const char* f : {"rates.csv", "rewards.csv", "shares.csv", "summary.txt"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const std::string summary = slurp(dir / "out/summary.txt");
+  EXPECT_NE(summary.find("failure: robot d1 from episode"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("STOPPED: static bounds, iteration 0, episode"), std::string::npos) << summary;
+  EXPECT_NE(log.find("\"stopped\":"), std::string::npos) << log;  // --format json says it too
+  EXPECT_NE(log.find("\"failures\":"), std::string::npos) << log;
+  // The robots left were told the run was aborted and left by themselves.
+  EXPECT_EQ(children[2].exit_code, 1) << slurp(dir / "g1.log");
+  EXPECT_NE(slurp(dir / "g1.log").find("aborted"), std::string::npos) << slurp(dir / "g1.log");
+}
+
+}  // namespace
+}  // namespace twtlkit::cli
