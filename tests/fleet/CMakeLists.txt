@@ -82,3 +82,10 @@ target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_SOURCE_DIR="${PROJE
   TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
 add_dependencies(fleet_fault_tests twtlkit)
+
+# The fault-injection peer the fault tests start beside a running fleet.
+add_executable(twtlkit_fault_injector fault_injector.cpp)
+target_link_libraries(twtlkit_fault_injector PRIVATE twtlkit::fleet_dds)
+target_compile_features(twtlkit_fault_injector PRIVATE cxx_std_20)
+target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_FAULT_INJECTOR="$<TARGET_FILE:twtlkit_fault_injector>")
+add_dependencies(fleet_fault_tests twtlkit_fault_injector)

@@ -166,5 +166,63 @@ TEST(FleetFaults, RobotsLeftBelowTheThresholdsStopTheRunWithAReport) {
   EXPECT_NE(slurp(dir / "g1.log").find("aborted"), std::string::npos) << slurp(dir / "g1.log");
 }
 
+/// The count of `reason` on the summary's "messages ignored or rejected:" line.
+long long ignored(const std::string& summary, const std::string& reason) {
+  std::smatch m;
+  if (!std::regex_search(summary, m, std::regex("[:;] " + reason + " (\\d+)(;|\n)"))) return -1;
+  return std::stoll(m[1]);
+}
+
+TEST(FleetFaults, InjectedBadMessagesAreDroppedCountedAndChangeNothing) {
+  const fs::path dir = scratch("inject");
+  const std::vector<std::string> flags{"--episodes", "2000", "--iterations", "1", "--bounds", "adaptive", "--seed", "4",
+                                       "--certificates", "every=40"};
+  ASSERT_EQ(run(cat({"simulate", kSmall, "--out", (dir / "simulate").string()}, flags), dir / "simulate.log"), 0)
+      << slurp(dir / "simulate.log");
+  const auto fleet = dds("faults_inject", 172);
+  std::vector<Child> children;
+  children.push_back(start("coordinator", cat({"coordinator", kSmall, "--out", (dir / "fleet").string()}, flags, fleet),
+                           dir / "coordinator.log"));
+  children.push_back(start("robots", cat({"robot", kSmall, "--id", "d1", "g1", "g2"}, fleet), dir / "robots.log"));
+  Child injector;
+  injector.name = "fault injector";
+  injector.log = (dir / "injector.log").string();
+  std::string error;
+  const std::vector<std::string> argv{TWTLKIT_FAULT_INJECTOR, "--fleet", fleet[1], "--domain", fleet[3], "--rounds", "20",
+                                      "--timeout", "60"};
+  ASSERT_TRUE(spawn(injector, argv, error)) << error;
+  children.push_back(injector);
+  supervise(children, Clock::now() + 120s, 3s, 0, 20s);
+  EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
+  EXPECT_EQ(children[1].exit_code, 0) << slurp(dir / "robots.log");
+  ASSERT_EQ(children[2].exit_code, 0) << slurp(dir / "injector.log");
+  // Nothing changed: the run's outputs are simulate's (same seed), allocations of the certificates too.
+  for (const char* f : {"rates.csv", "rewards.csv", "shares.csv"})
+    EXPECT_EQ(slurp(dir / "fleet" / f), slurp(dir / "simulate" / f)) << f;
+  std::size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(dir / "simulate/certificates")) {
+    if (e.path().filename() == "static-bounds.json") continue;
+    const std::string a = slurp(e.path()), b = slurp(dir / "fleet/certificates" / e.path().filename());
+    const std::regex seconds("\"solve_seconds\": *[0-9.e+-]+");
+    EXPECT_EQ(std::regex_replace(a, seconds, ""), std::regex_replace(b, seconds, "")) << e.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 50u);
+  // Every injected message was dropped and counted by its reason (20 rounds of each).
+  const std::string summary = slurp(dir / "fleet/summary.txt");
+  EXPECT_EQ(ignored(summary, "rejected: not finite"), 20) << summary;
+  EXPECT_EQ(ignored(summary, "rejected: out of range"), 40) << summary;  // a bound and an outcome's task
+  EXPECT_EQ(ignored(summary, "rejected: wrong number of tasks"), 20) << summary;
+  EXPECT_EQ(ignored(summary, "rejected: unknown robot"), 20) << summary;
+  EXPECT_EQ(ignored(summary, "rejected: wrong run"), 20) << summary;
+  EXPECT_EQ(ignored(summary, "rejected: inconsistent"), 20) << summary;
+  EXPECT_EQ(ignored(summary, "from an unaccepted sender"), 20) << summary;
+  const std::string log = slurp(dir / "coordinator.log");
+  EXPECT_NE(log.find("refused robot 'r9'"), std::string::npos) << log;
+  // The robots dropped the NaN assignment (each of the 20, logged).
+  const std::string robots = slurp(dir / "robots.log");
+  EXPECT_NE(robots.find("(not finite): assignment of robot d1, episode 1: P[0] is nan"), std::string::npos) << robots;
+}
+
 }  // namespace
 }  // namespace twtlkit::cli
