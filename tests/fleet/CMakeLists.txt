@@ -60,28 +60,27 @@ add_test(NAME fleet.msg_matches_idl
           ${TWTLKIT_MSGS_IDL} ${PROJECT_SOURCE_DIR}/fleet/msg/twtlkit_msgs/msg)
 set_tests_properties(fleet.msg_matches_idl PROPERTIES LABELS fleet)
 
+# A test of twtlkit processes (coordinator | robot | fleet) on loopback, with the process helpers of
+# cli/launch.cpp.
+function(fleet_process_test name source)
+  twtlkit_test(${name}
+    SOURCES ${source} ${PROJECT_SOURCE_DIR}/cli/launch.cpp
+    DEPS nlohmann_json::nlohmann_json
+    LABELS fleet)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  target_compile_definitions(${name} PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
+  add_dependencies(${name} twtlkit)
+endfunction()
+
 # The fleet as processes: twtlkit coordinator | robot | fleet against twtlkit simulate.
-twtlkit_test(fleet_process_tests
-  SOURCES fleet_process_test.cpp ${PROJECT_SOURCE_DIR}/cli/launch.cpp
-  DEPS nlohmann_json::nlohmann_json
-  LABELS fleet)
-target_include_directories(fleet_process_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-target_compile_definitions(fleet_process_tests PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
-add_dependencies(fleet_process_tests twtlkit)
+fleet_process_test(fleet_process_tests fleet_process_test.cpp)
 
 # The fleet survives faults (issue 11): robot processes killed with SIGKILL mid-run (by their own
-# PIDs), restarted from their checkpoints; a run whose robots left cannot meet the thresholds stops.
-twtlkit_test(fleet_fault_tests
-  SOURCES fleet_fault_test.cpp ${PROJECT_SOURCE_DIR}/cli/launch.cpp
-  DEPS nlohmann_json::nlohmann_json
-  LABELS fleet)
-target_include_directories(fleet_fault_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
-add_dependencies(fleet_fault_tests twtlkit)
+# PIDs), restarted from their checkpoints; a run whose robots left cannot meet the thresholds stops;
+# bad messages injected into a running fleet.
+fleet_process_test(fleet_fault_tests fleet_fault_test.cpp)
 
 # The fault-injection peer the fault tests start beside a running fleet.
 add_executable(twtlkit_fault_injector fault_injector.cpp)

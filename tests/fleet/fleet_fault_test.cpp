@@ -54,6 +54,15 @@ bool wait_for_checkpoint(const fs::path& dir, const std::string& id, long long e
   return false;
 }
 
+/// Starts robots d1, g1, g2 of `scenario`, one process each, checkpointing into `state`.
+void start_robots(std::vector<Child>& children, const std::string& scenario, const fs::path& state,
+                  const std::vector<std::string>& fleet, const fs::path& dir) {
+  for (const char* id : {"d1", "g1", "g2"})
+    children.push_back(start(id, cat({"robot", scenario, "--id", id, "--state-dir", state.string(),
+                                      "--coordinator-timeout", "60"}, fleet),
+                             dir / (std::string(id) + ".log")));
+}
+
 int audit(const fs::path& certificate, const fs::path& log) { return run({"audit", certificate.string()}, log, 60s); }
 
 TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
@@ -67,10 +76,7 @@ TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
                                 "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25"},
                                fleet),
                            dir / "coordinator.log"));
-  for (const char* id : {"d1", "g1", "g2"})
-    children.push_back(start(id, cat({"robot", kSmall, "--id", id, "--state-dir", state.string(),
-                                      "--coordinator-timeout", "60"}, fleet),
-                             dir / (std::string(id) + ".log")));
+  start_robots(children, kSmall, state, fleet, dir);
   ASSERT_TRUE(wait_for_checkpoint(state, "g2", 80)) << slurp(dir / "coordinator.log");
   ASSERT_EQ(kill(children[3].pid, SIGKILL), 0);  // g2, by its own PID
   const auto killed_at = Clock::now();
@@ -140,10 +146,7 @@ TEST(FleetFaults, RobotsLeftBelowTheThresholdsStopTheRunWithAReport) {
                                 "--robot-timeout", "1.5", "--out", (dir / "out").string(), "--format", "json"},
                                fleet),
                            dir / "coordinator.log"));
-  for (const char* id : {"d1", "g1", "g2"})
-    children.push_back(start(id, cat({"robot", kTight, "--id", id, "--state-dir", (dir / "state").string(),
-                                      "--coordinator-timeout", "60"}, fleet),
-                             dir / (std::string(id) + ".log")));
+  start_robots(children, kTight, dir / "state", fleet, dir);
   ASSERT_TRUE(wait_for_checkpoint(dir / "state", "d1", 40)) << slurp(dir / "coordinator.log");
   ASSERT_EQ(kill(children[1].pid, SIGKILL), 0);  // the drone d1
   supervise(children, Clock::now() + 90s, 3s, 0, 20s);
