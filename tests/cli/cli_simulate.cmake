@@ -82,7 +82,7 @@ twt(json1 simulate "${case1}" --episodes 30 --iterations 3 --seed 7 --threads 1 
   --out t1 --certificates every=15)
 expect_rc(json1 0)
 json_parse(json1 "${json1_out}")
-expect_json_keys(json1 "${json1_out}" EXACT "runs;allocation_seconds_mean;wall_seconds")
+expect_json_keys(json1 "${json1_out}" EXACT "runs;allocation_seconds_mean;wall_seconds;failures;restarts;replans;messages_ignored")
 string(JSON n_runs LENGTH "${json1_out}" runs)
 if(NOT n_runs EQUAL 2)
   fail(json1 "expected 2 runs (static, adaptive), got ${n_runs}")

@@ -7,7 +7,10 @@
 // Every process is bounded by its own timeouts and this test's watchdog (own PIDs only).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
+#include <random>
 #include <regex>
 
 #include "process_test_util.hpp"
@@ -225,6 +228,103 @@ TEST(FleetFaults, InjectedBadMessagesAreDroppedCountedAndChangeNothing) {
   // The robots dropped the NaN assignment (each of the 20, logged).
   const std::string robots = slurp(dir / "robots.log");
   EXPECT_NE(robots.find("(not finite): assignment of robot d1, episode 1: P[0] is nan"), std::string::npos) << robots;
+}
+
+/// Occurrences of `text` in `haystack`.
+std::size_t occurrences(const std::string& haystack, const std::string& text) {
+  std::size_t n = 0;
+  for (std::size_t at = haystack.find(text); at != std::string::npos; at = haystack.find(text, at + 1)) ++n;
+  return n;
+}
+
+// The soak test: a run with random robot kills (SIGKILL) and restarts from the state dir every few
+// hundred episodes; nothing is lost — every kill is one failure and one restart in the summary,
+// every restarted process resumed exactly its file's counts, every robot ends with the run's last
+// episode in its checkpoint. Short for CI (2000 episodes); TWTLKIT_SOAK_EPISODES=N makes it longer.
+TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
+  const char* env = std::getenv("TWTLKIT_SOAK_EPISODES");
+  const long long episodes = env ? std::max(1000LL, std::atoll(env)) : 2000;
+  const fs::path dir = scratch("soak");
+  const fs::path state = dir / "state";
+  const auto fleet = dds("faults_soak", 173);
+  const std::vector<std::string> ids{"d1", "g1", "g2"};
+  std::vector<Child> children;
+  children.push_back(start("coordinator",
+                           cat({"coordinator", kSmall, "--episodes", std::to_string(episodes), "--iterations", "1",
+                                "--bounds", "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
+                               fleet),
+                           dir / "coordinator.log"));
+  start_robots(children, kSmall, state, fleet, dir);
+  std::vector<std::size_t> process_of{1, 2, 3};  // the current process of each robot
+  std::mt19937 random(20261217);
+  const auto deadline = Clock::now() + std::chrono::seconds(60 + episodes / 20);
+  struct Kill {
+    std::string robot, saved, log;
+  };
+  std::vector<Kill> kills;
+  long long next_kill = 200 + static_cast<long long>(random() % 300);
+  while (Clock::now() < deadline && next_kill < episodes - 300) {
+    const std::size_t r = random() % ids.size();
+    const std::string& id = ids[r];
+    // Kill it once it has done `next_kill` episodes (bounded wait; the run may end first).
+    bool due = false;
+    while (Clock::now() < deadline && !children[0].exit_code) {
+      if (checkpoint_number(slurp(state / (id + ".state")), "episodes") >= next_kill) {
+        due = true;
+        break;
+      }
+      std::this_thread::sleep_for(5ms);
+      int status = 0;
+      if (waitpid(children[0].pid, &status, WNOHANG) == children[0].pid)
+        children[0].exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    if (!due) break;
+    ASSERT_EQ(kill(children[process_of[r]].pid, SIGKILL), 0);
+    const std::string failed = "robot " + id + " FAILED", back = "robot " + id + " rejoins at episode";
+    const std::size_t failures_before = occurrences(slurp(dir / "coordinator.log"), failed);
+    const std::size_t rejoins_before = occurrences(slurp(dir / "coordinator.log"), back);
+    bool detected = false;
+    while (Clock::now() < deadline && !detected) {
+      detected = occurrences(slurp(dir / "coordinator.log"), failed) > failures_before;
+      std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(detected) << slurp(dir / "coordinator.log");
+    const fs::path log = dir / (id + "-" + std::to_string(kills.size()) + ".log");
+    kills.push_back({id, slurp(state / (id + ".state")), log.string()});
+    children.push_back(start(id + " again", cat({"robot", kSmall, "--id", id, "--state-dir", state.string(),
+                                                 "--coordinator-timeout", "60"}, fleet),
+                             log));
+    process_of[r] = children.size() - 1;
+    bool rejoined = false;
+    while (Clock::now() < deadline && !rejoined) {
+      rejoined = occurrences(slurp(dir / "coordinator.log"), back) > rejoins_before;
+      std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(rejoined) << slurp(dir / "coordinator.log");
+    next_kill = checkpoint_number(kills.back().saved, "episodes") + 150 + static_cast<long long>(random() % 250);
+  }
+  supervise(children, std::max(deadline, Clock::now() + 30s), 3s, 0, 20s);
+  EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
+  EXPECT_GE(kills.size(), 2u) << "the run ended before the kills";
+  for (std::size_t r = 0; r < ids.size(); ++r) {
+    EXPECT_EQ(children[process_of[r]].exit_code, 0) << slurp(children[process_of[r]].log);
+    EXPECT_EQ(checkpoint_number(slurp(state / (ids[r] + ".state")), "episodes"), episodes) << ids[r];
+  }
+  const std::string summary = slurp(dir / "out/summary.txt");
+  EXPECT_EQ(occurrences(summary, "  failure: robot "), kills.size()) << summary;
+  EXPECT_EQ(occurrences(summary, "  restart: robot "), kills.size()) << summary;
+  for (const Kill& k : kills) {
+    const std::string again = slurp(k.log);
+    EXPECT_NE(again.find("from its checkpoint after " + std::to_string(checkpoint_number(k.saved, "episodes")) +
+                         " episodes (sum n = " + std::to_string(checkpoint_sum(k.saved, "n")) + ", sum n_S = " +
+                         std::to_string(checkpoint_sum(k.saved, "n_success")) + ","),
+              std::string::npos)
+        << again;
+  }
+  std::smatch m;
+  std::regex_search(summary, m, std::regex("messages ignored or rejected:[^\n]*"));
+  std::cout << "soak: " << episodes << " episodes, " << kills.size() << " kills, "
+            << occurrences(summary, "  restart: robot ") << " restarts; " << m.str() << "\n";
 }
 
 }  // namespace
