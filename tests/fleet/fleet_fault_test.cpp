@@ -57,6 +57,13 @@ bool wait_for_checkpoint(const fs::path& dir, const std::string& id, long long e
   return false;
 }
 
+/// Occurrences of `text` in `haystack`.
+std::size_t occurrences(const std::string& haystack, const std::string& text) {
+  std::size_t n = 0;
+  for (std::size_t at = haystack.find(text); at != std::string::npos; at = haystack.find(text, at + 1)) ++n;
+  return n;
+}
+
 /// Starts robots d1, g1, g2 of `scenario`, one process each, checkpointing into `state`.
 void start_robots(std::vector<Child>& children, const std::string& scenario, const fs::path& state,
                   const std::vector<std::string>& fleet, const fs::path& dir) {
@@ -230,12 +237,34 @@ TEST(FleetFaults, InjectedBadMessagesAreDroppedCountedAndChangeNothing) {
   EXPECT_NE(robots.find("(not finite): assignment of robot d1, episode 1: P[0] is nan"), std::string::npos) << robots;
 }
 
-/// Occurrences of `text` in `haystack`.
-std::size_t occurrences(const std::string& haystack, const std::string& text) {
-  std::size_t n = 0;
-  for (std::size_t at = haystack.find(text); at != std::string::npos; at = haystack.find(text, at + 1)) ++n;
-  return n;
+TEST(FleetFaults, StalledRobotIsCountedOutThenRejoinsByItself) {
+  const fs::path dir = scratch("stall");
+  const auto fleet = dds("faults_stall", 174);
+  std::vector<Child> children;
+  children.push_back(start("coordinator",
+                           cat({"coordinator", kSmall, "--episodes", "1500", "--iterations", "1", "--bounds", "adaptive",
+                                "--robot-timeout", "1", "--out", (dir / "out").string()},
+                               fleet),
+                           dir / "coordinator.log"));
+  start_robots(children, kSmall, dir / "state", fleet, dir);
+  ASSERT_TRUE(wait_for_checkpoint(dir / "state", "g1", 60)) << slurp(dir / "coordinator.log");
+  ASSERT_EQ(kill(children[2].pid, SIGSTOP), 0);  // g1 stalls (by its own PID)
+  const bool counted_out = wait_for(dir / "coordinator.log", "robot g1 FAILED", 30s);
+  ASSERT_EQ(kill(children[2].pid, SIGCONT), 0);
+  ASSERT_TRUE(counted_out) << slurp(dir / "coordinator.log");
+  supervise(children, Clock::now() + 90s, 3s, 0, 20s);
+  EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
+  EXPECT_EQ(children[2].exit_code, 0) << slurp(dir / "g1.log");
+  EXPECT_NE(slurp(dir / "g1.log").find("counts this robot out of the run; announcing again to rejoin"),
+            std::string::npos)
+      << slurp(dir / "g1.log");
+  const std::string summary = slurp(dir / "out/summary.txt");
+  EXPECT_EQ(occurrences(summary, "  failure: robot g1 from episode "), 1u) << summary;
+  EXPECT_EQ(occurrences(summary, "  restart: robot g1 back from episode "), 1u) << summary;
+  // Same process, nothing lost: it ends the run with the others.
+  EXPECT_EQ(checkpoint_number(slurp(dir / "state/g1.state"), "episodes"), 1500);
 }
+
 
 // The soak test: a run with random robot kills (SIGKILL) and restarts from the state dir every few
 // hundred episodes; nothing is lost — every kill is one failure and one restart in the summary,

@@ -107,12 +107,19 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
         if (r.instance == bus.sender())
           return leave(RobotExit::Refused, "refused by the coordinator (" +
                                                std::string(refusal_reason_name(r.reason)) + "): " + r.detail);
-      if (!accepted)
-        for (const RobotClaim& c : status->accepted)
-          if (c.instance == bus.sender()) {
-            accepted = true;
-            say(log, me + ": accepted by the coordinator " + got.envelope.sender);
-          }
+      const bool listed = std::any_of(status->accepted.begin(), status->accepted.end(),
+                                      [&](const RobotClaim& c) { return c.instance == bus.sender(); });
+      if (accepted && !listed && status->phase == RunPhase::Running) {
+        // Found failed (silent past the robot timeout: stalled, or cut off): announce again and
+        // rejoin at the coordinator's next episode boundary with everything learned so far.
+        accepted = false;
+        ++report.readmissions;
+        say(log, me + ": the coordinator counts this robot out of the run; announcing again to rejoin");
+      } else if (!accepted && listed) {
+        accepted = true;
+        say(log, me + ": accepted by the coordinator " + got.envelope.sender);
+        if (node.in_run() && started && next_episode < run.episodes) send({node.stats(next_episode)});
+      }
       if (status->phase == RunPhase::Finished)
         return leave(RobotExit::Finished, "the coordinator finished");
       if (status->phase == RunPhase::Aborted)
@@ -453,9 +460,13 @@ void RobotLink::begin_run(const RunParameters& run) {
   m.assignments_out = false;
   m.running = true;
   m.events = {};
-  // Robots that failed in an earlier run are out of this one from its start.
+  // Robots that failed in an earlier run are out of this one from its start; those re-admitted
+  // meanwhile start it as everyone does.
   for (std::size_t i = 0; i < m.failed.size(); ++i) {
     m.last_heard[i] = Clock::now();
+    if (m.rejoining[i]) m.failed[i] = m.rejoining[i] = false;
+    m.rejoin_stats[i].reset();
+    m.rejoin_label[i].reset();
     if (m.failed[i])
       m.events.failed.push_back({RobotId(static_cast<std::uint32_t>(i)), 0, "failed in an earlier run"});
   }
@@ -479,7 +490,8 @@ std::vector<fleet::RobotStats> RobotLink::stats(std::uint64_t episode, const std
     auto& row = m.stats[episode];
     if (row.empty()) row.resize(m.claim.size());
     row[i] = std::move(s.stats);
-    const std::string detail = "its stats are those after its own episode count " + std::to_string(s.episode);
+    const std::string detail = "back with what it learned in its first " + std::to_string(s.episode) +
+                               " episode(s) of the run (0: it restarted without a checkpoint)";
     say(m.log, "coordinator: robot " + m.expect.robot_ids[i] + " rejoins at episode " + std::to_string(episode) +
                    " (" + detail + ")");
     m.events.rejoined.push_back({RobotId(static_cast<std::uint32_t>(i)), episode, detail});
