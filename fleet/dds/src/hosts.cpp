@@ -490,8 +490,9 @@ std::vector<fleet::RobotStats> RobotLink::stats(std::uint64_t episode, const std
     auto& row = m.stats[episode];
     if (row.empty()) row.resize(m.claim.size());
     row[i] = std::move(s.stats);
-    const std::string detail = "back with what it learned in its first " + std::to_string(s.episode) +
-                               " episode(s) of the run (0: it restarted without a checkpoint)";
+    const std::string detail = s.episode == 0 ? "back without learned state (restarted without a checkpoint)"
+                                              : "back with what it learned in its first " +
+                                                    std::to_string(s.episode) + " episode(s) of the run";
     say(m.log, "coordinator: robot " + m.expect.robot_ids[i] + " rejoins at episode " + std::to_string(episode) +
                    " (" + detail + ")");
     m.events.rejoined.push_back({RobotId(static_cast<std::uint32_t>(i)), episode, detail});
