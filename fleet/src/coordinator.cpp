@@ -105,9 +105,8 @@ std::string shortfall(const AllocationProblem& problem) {
     const double reach = report.max_probability.at(k.index());
     const double p = problem.tasks[k.index()].threshold.value;
     char line[256];
-    std::snprintf(line, sizeof line, "%stask %s reaches at most %.6g with every robot on it, below P = %s by %.6g",
-                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach,
-                  problem.tasks[k.index()].threshold.text.c_str(), p - reach);
+    std::snprintf(line, sizeof line, "%stask %s reaches at most %.6g with every robot on it, below P = %.6g by %.6g",
+                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach, p, p - reach);
     out += line;
   }
   if (out.empty())
@@ -116,8 +115,8 @@ std::string shortfall(const AllocationProblem& problem) {
     return out;
   for (std::size_t k = 0; k < problem.num_tasks(); ++k) {
     char part[128];
-    std::snprintf(part, sizeof part, "%s %s %.6g (P = %s)", k ? "," : "", problem.tasks[k].name.c_str(),
-                  report.max_probability.at(k), problem.tasks[k].threshold.text.c_str());
+    std::snprintf(part, sizeof part, "%s %s %.6g (P = %.6g)", k ? "," : "", problem.tasks[k].name.c_str(),
+                  report.max_probability.at(k), problem.tasks[k].threshold.value);
     out += part;
   }
   return out + "), but the solver found no allocation meeting them all together";
