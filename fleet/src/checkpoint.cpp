@@ -28,8 +28,10 @@ void write_row(std::string& out, const char* key, std::size_t k, const std::vect
   out += ' ' + std::to_string(k) + ' ' + std::to_string(row.size());
   for (const T& x : row) {
     out += ' ';
-    if constexpr (std::is_same_v<T, double>) out += hex_double(x);
-    else out += std::to_string(x);
+    if constexpr (std::is_same_v<T, double>)
+      out += hex_double(x);
+    else
+      out += std::to_string(x);
   }
   out += '\n';
 }
@@ -54,7 +56,8 @@ class Reader {
   std::vector<T> row(const char* key, std::size_t k) {
     std::istringstream w = line(key);
     std::size_t index = 0, size = 0;
-    if (!(w >> index >> size) || index != k) fail(std::string(key) + ": expected task " + std::to_string(k));
+    if (!(w >> index >> size) || index != k)
+      fail(std::string(key) + ": expected task " + std::to_string(k));
     if (size > (1u << 26)) fail(std::string(key) + ": implausible size " + std::to_string(size));
     std::vector<T> out(size);
     for (T& x : out) {
@@ -71,9 +74,12 @@ class Reader {
   T number(const std::string& word, const char* key) {
     char* end = nullptr;
     T x{};
-    if constexpr (std::is_same_v<T, double>) x = std::strtod(word.c_str(), &end);
-    else x = static_cast<T>(std::strtoull(word.c_str(), &end, 10));
-    if (end == word.c_str() || *end != '\0') fail(std::string(key) + ": '" + word + "' is not a number");
+    if constexpr (std::is_same_v<T, double>)
+      x = std::strtod(word.c_str(), &end);
+    else
+      x = static_cast<T>(std::strtoull(word.c_str(), &end, 10));
+    if (end == word.c_str() || *end != '\0')
+      fail(std::string(key) + ": '" + word + "' is not a number");
     return x;
   }
 
@@ -121,7 +127,8 @@ CheckpointRead decode_checkpoint(std::string_view text, std::string_view robot_i
     return r;
   }
   std::string_view digest = text.substr(seal + 7);
-  while (!digest.empty() && (digest.back() == '\n' || digest.back() == '\r')) digest.remove_suffix(1);
+  while (!digest.empty() && (digest.back() == '\n' || digest.back() == '\r'))
+    digest.remove_suffix(1);
   const std::string_view body = text.substr(0, seal);
   if (verify::sha256_hex(body) != digest) {
     r.error = "checksum mismatch: the file was altered or is incomplete";
@@ -142,7 +149,8 @@ CheckpointRead decode_checkpoint(std::string_view text, std::string_view robot_i
     c.scenario_sha256 = word("scenario");
     c.run_id = word("run");
     c.episodes_done = in.number<std::uint64_t>(word("episodes"), "episodes");
-    c.learned.state = mdp::MdpState(static_cast<std::uint32_t>(in.number<std::uint64_t>(word("state"), "state")));
+    c.learned.state =
+        mdp::MdpState(static_cast<std::uint32_t>(in.number<std::uint64_t>(word("state"), "state")));
     const std::size_t tasks = in.number<std::uint64_t>(word("tasks"), "tasks");
     if (tasks > 4096) in.fail("implausible task count " + std::to_string(tasks));
     for (std::size_t k = 0; k < tasks; ++k) {
@@ -157,7 +165,8 @@ CheckpointRead decode_checkpoint(std::string_view text, std::string_view robot_i
     std::istringstream state(c.stream);
     if (!(state >> check)) in.fail("stream: not a random stream state");
     if (c.robot_id != robot_id) {
-      r.error = "foreign checkpoint: it is robot '" + c.robot_id + "'s, not '" + std::string(robot_id) + "'s";
+      r.error = "foreign checkpoint: it is robot '" + c.robot_id + "'s, not '" +
+                std::string(robot_id) + "'s";
       return r;
     }
     if (c.scenario_sha256 != scenario_sha256) {

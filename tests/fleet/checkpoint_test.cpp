@@ -2,12 +2,13 @@
 // a checkpoint continues EXACTLY as the same robot without the interruption (the oracle: the
 // uninterrupted robot, same assignments — learned state and random stream both restored), and a
 // truncated, altered or foreign file is refused with a message saying why.
+#include "twtlkit/fleet/checkpoint.hpp"
+
 #include <gtest/gtest.h>
 
-#include "twtlkit/fleet/checkpoint.hpp"
+#include "fleet_test_util.hpp"
 #include "twtlkit/fleet/loop.hpp"
 #include "twtlkit/fleet/robot_node.hpp"
-#include "fleet_test_util.hpp"
 
 namespace twtlkit::fleet {
 namespace {
@@ -31,10 +32,12 @@ RunParameters run() {
 /// A fixed, mixed assignment for episode e (some mass on each task and the virtual task).
 AssignmentMessage assignment(const RobotNode& n, std::uint64_t e) {
   const double a = 0.2 + 0.1 * static_cast<double>(e % 5);
-  return AssignmentMessage{e, n.id(), n.index(), Assignment{{a, 0.5 - a / 2, 0.5 - a / 2}}, BoundKind::Adaptive, false};
+  return AssignmentMessage{
+      e, n.id(), n.index(), Assignment{{a, 0.5 - a / 2, 0.5 - a / 2}}, BoundKind::Adaptive, false};
 }
 
-void run_episodes(RobotNode& n, std::uint64_t from, std::uint64_t to, std::vector<OutcomeMessage>* out = nullptr) {
+void run_episodes(RobotNode& n, std::uint64_t from, std::uint64_t to,
+                  std::vector<OutcomeMessage>* out = nullptr) {
   for (std::uint64_t e = from; e < to; ++e) {
     OutcomeMessage o = n.execute(assignment(n, e));
     if (out) out->push_back(std::move(o));
@@ -66,18 +69,23 @@ TEST(RobotCheckpoint, ResumedRobotContinuesExactlyAsUninterrupted) {
     run_episodes(straight, 0, 80, &expected);
     first.begin_run(run());
     run_episodes(first, 0, cut, &got);
-    const CheckpointRead read = decode_checkpoint(encode_checkpoint(first.checkpoint("r", cut, kSha)), "d1", kSha);
+    const CheckpointRead read =
+        decode_checkpoint(encode_checkpoint(first.checkpoint("r", cut, kSha)), "d1", kSha);
     ASSERT_TRUE(read.checkpoint) << read.error;
     second.resume_run(run(), *read.checkpoint);
     EXPECT_EQ(second.stats(cut).stats.tasks.size(), 2u);
     run_episodes(second, cut, 80, &got);
     ASSERT_EQ(got.size(), expected.size());
     for (std::size_t e = 0; e < got.size(); ++e) {
-      EXPECT_EQ(got[e].outcome.role, expected[e].outcome.role) << "cut " << cut << ", episode " << e;
-      EXPECT_EQ(got[e].outcome.reward, expected[e].outcome.reward) << "cut " << cut << ", episode " << e;
-      EXPECT_EQ(got[e].outcome.end_state, expected[e].outcome.end_state) << "cut " << cut << ", episode " << e;
+      EXPECT_EQ(got[e].outcome.role, expected[e].outcome.role)
+          << "cut " << cut << ", episode " << e;
+      EXPECT_EQ(got[e].outcome.reward, expected[e].outcome.reward)
+          << "cut " << cut << ", episode " << e;
+      EXPECT_EQ(got[e].outcome.end_state, expected[e].outcome.end_state)
+          << "cut " << cut << ", episode " << e;
     }
-    EXPECT_EQ(second.checkpoint("r", 80, kSha), straight.checkpoint("r", 80, kSha)) << "cut " << cut;
+    EXPECT_EQ(second.checkpoint("r", 80, kSha), straight.checkpoint("r", 80, kSha))
+        << "cut " << cut;
   }
 }
 
@@ -120,15 +128,18 @@ TEST(RobotCheckpoint, ForeignFileIsRefused) {
   const std::string text = encode_checkpoint(n.checkpoint("run", 5, kSha));
   CheckpointRead r = decode_checkpoint(text, "g2", kSha);  // another robot's
   EXPECT_FALSE(r.checkpoint);
-  EXPECT_NE(r.error.find("foreign checkpoint: it is robot 'g1's, not 'g2's"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("foreign checkpoint: it is robot 'g1's, not 'g2's"), std::string::npos)
+      << r.error;
   r = decode_checkpoint(text, "g1", "deadbeef");  // another scenario's
   EXPECT_FALSE(r.checkpoint);
-  EXPECT_NE(r.error.find("written for the scenario with SHA-256 5ca1ab1e"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("written for the scenario with SHA-256 5ca1ab1e"), std::string::npos)
+      << r.error;
   r = decode_checkpoint("hello\nsha256 00\n", "g1", kSha);
   EXPECT_FALSE(r.checkpoint);
   EXPECT_NE(r.error.find("not a twtlkit robot checkpoint"), std::string::npos) << r.error;
   RobotNode other = node(2);
-  EXPECT_THROW(other.resume_run(run(), *decode_checkpoint(text, "g1", kSha).checkpoint), std::invalid_argument);
+  EXPECT_THROW(other.resume_run(run(), *decode_checkpoint(text, "g1", kSha).checkpoint),
+               std::invalid_argument);
 }
 
 }  // namespace

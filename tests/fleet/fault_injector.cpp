@@ -25,17 +25,22 @@ int main(int argc, char** argv) {
   double timeout = 60;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--fleet") fleet = value;
-    else if (flag == "--domain") domain = static_cast<std::uint32_t>(std::stoul(value));
-    else if (flag == "--rounds") rounds = std::stoi(value);
-    else if (flag == "--timeout") timeout = std::stod(value);
+    if (flag == "--fleet")
+      fleet = value;
+    else if (flag == "--domain")
+      domain = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--rounds")
+      rounds = std::stoi(value);
+    else if (flag == "--timeout")
+      timeout = std::stod(value);
     else {
       std::fprintf(stderr, "fault_injector: unknown flag %s\n", flag.c_str());
       return 2;
     }
   }
   if (fleet.empty()) {
-    std::fprintf(stderr, "usage: fault_injector --fleet NAME --domain D [--rounds N] [--timeout S]\n");
+    std::fprintf(stderr,
+                 "usage: fault_injector --fleet NAME --domain D [--rounds N] [--timeout S]\n");
     return 2;
   }
   // small.yaml's robots and tasks (what the coordinator under test runs).
@@ -44,13 +49,14 @@ int main(int argc, char** argv) {
   po.domain = domain;
   po.name = "fault injector";
   dds::Participant participant(po);
-  dds::Endpoints bus(participant, {{dds::Topic::RobotStats, dds::Topic::EpisodeOutcome, dds::Topic::RobotPresence,
-                                    dds::Topic::Assignment},
+  dds::Endpoints bus(participant, {{dds::Topic::RobotStats, dds::Topic::EpisodeOutcome,
+                                    dds::Topic::RobotPresence, dds::Topic::Assignment},
                                    {dds::Topic::CoordinatorStatus, dds::Topic::RunParameters},
                                    {fleet, robots, tasks, {}},
                                    {},
                                    {}});
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long long>(timeout * 1000));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<long long>(timeout * 1000));
   // Wait for the run: its id (transient-local run parameters) and the coordinator running.
   std::string run_id;
   bool running = false;
@@ -59,7 +65,8 @@ int main(int argc, char** argv) {
     if (!in) continue;
     if (auto* r = std::get_if<Received>(&*in)) {
       if (std::holds_alternative<RunParameters>(r->message)) run_id = r->envelope.run_id;
-      if (auto* s = std::get_if<CoordinatorStatus>(&r->message)) running = s->phase == RunPhase::Running;
+      if (auto* s = std::get_if<CoordinatorStatus>(&r->message))
+        running = s->phase == RunPhase::Running;
     }
   }
   if (run_id.empty() || !running) {
@@ -68,8 +75,8 @@ int main(int argc, char** argv) {
   }
   // Readers of the coordinator (and robots) matched, so reliable delivery covers every sample.
   while (Clock::now() < deadline &&
-         (bus.matched(dds::Topic::RobotStats) == 0 || bus.matched(dds::Topic::EpisodeOutcome) == 0 ||
-          bus.matched(dds::Topic::Assignment) == 0))
+         (bus.matched(dds::Topic::RobotStats) == 0 ||
+          bus.matched(dds::Topic::EpisodeOutcome) == 0 || bus.matched(dds::Topic::Assignment) == 0))
     std::this_thread::sleep_for(20ms);
 
   auto good_stats = [&](std::uint32_t index) {
@@ -78,7 +85,8 @@ int main(int argc, char** argv) {
     m.robot_id = robots.at(index);
     m.stats.robot = RobotId(index);
     m.stats.state = twtlkit::mdp::MdpState(0);
-    m.stats.tasks = {TaskStats{0.5, 0.6, 0.0, 0.6, 1, 1, false, "q0"}, TaskStats{0.5, 0.6, 0.0, 0.6, 1, 1, false, "q0"}};
+    m.stats.tasks = {TaskStats{0.5, 0.6, 0.0, 0.6, 1, 1, false, "q0"},
+                     TaskStats{0.5, 0.6, 0.0, 0.6, 1, 1, false, "q0"}};
     return m;
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -102,19 +110,24 @@ int main(int argc, char** argv) {
     m.stats.tasks[0].n_success = 5;  // 5 successes in 1 episode: inconsistent
     bus.publish(run_id, m);
     bus.publish(run_id, good_stats(0));  // well-formed, but this sender holds no claim: foreign
-    OutcomeMessage o{1, robots[1], EpisodeOutcome{RobotId(1), Role::on_task(TaskId(7)), false, 1.0,
-                                                  twtlkit::mdp::MdpState(0), twtlkit::mdp::MdpState(0)}};
+    OutcomeMessage o{1, robots[1],
+                     EpisodeOutcome{RobotId(1), Role::on_task(TaskId(7)), false, 1.0,
+                                    twtlkit::mdp::MdpState(0), twtlkit::mdp::MdpState(0)}};
     bus.publish(run_id, o);  // task 7 of 2: out of range
     AssignmentMessage a{1, robots[0], 0, Assignment{{nan, 0.5, 0.5}}, BoundKind::Adaptive, false};
     bus.publish(run_id, a);  // to the robots: not finite
     sent += 9;
     std::this_thread::sleep_for(5ms);
   }
-  bus.publish({}, RobotPresence{PresenceKind::Announce, "r9", 9, "sha"});  // a claim for an unknown robot
+  bus.publish(
+      {}, RobotPresence{PresenceKind::Announce, "r9", 9, "sha"});  // a claim for an unknown robot
   bus.flush(2000ms);
-  std::printf("fault_injector: sent %d rounds (%d loop messages): per round 1 not finite, 1 out of range, 1 wrong "
-              "number of tasks, 1 unknown robot, 1 wrong run, 1 inconsistent, 1 foreign, 1 outcome out of range, "
-              "1 assignment not finite; 1 unknown claim\n",
-              rounds, sent);
+  std::printf(
+      "fault_injector: sent %d rounds (%d loop messages): per round 1 not finite, 1 out of range, "
+      "1 wrong "
+      "number of tasks, 1 unknown robot, 1 wrong run, 1 inconsistent, 1 foreign, 1 outcome out of "
+      "range, "
+      "1 assignment not finite; 1 unknown claim\n",
+      rounds, sent);
   return 0;
 }

@@ -60,7 +60,9 @@ bool wait_for_checkpoint(const fs::path& dir, const std::string& id, long long e
 /// Occurrences of `text` in `haystack`.
 std::size_t occurrences(const std::string& haystack, const std::string& text) {
   std::size_t n = 0;
-  for (std::size_t at = haystack.find(text); at != std::string::npos; at = haystack.find(text, at + 1)) ++n;
+  for (std::size_t at = haystack.find(text); at != std::string::npos;
+       at = haystack.find(text, at + 1))
+    ++n;
   return n;
 }
 
@@ -68,12 +70,16 @@ std::size_t occurrences(const std::string& haystack, const std::string& text) {
 void start_robots(std::vector<Child>& children, const std::string& scenario, const fs::path& state,
                   const std::vector<std::string>& fleet, const fs::path& dir) {
   for (const char* id : {"d1", "g1", "g2"})
-    children.push_back(start(id, cat({"robot", scenario, "--id", id, "--state-dir", state.string(),
-                                      "--coordinator-timeout", "60"}, fleet),
+    children.push_back(start(id,
+                             cat({"robot", scenario, "--id", id, "--state-dir", state.string(),
+                                  "--coordinator-timeout", "60"},
+                                 fleet),
                              dir / (std::string(id) + ".log")));
 }
 
-int audit(const fs::path& certificate, const fs::path& log) { return run({"audit", certificate.string()}, log, 60s); }
+int audit(const fs::path& certificate, const fs::path& log) {
+  return run({"audit", certificate.string()}, log, 60s);
+}
 
 TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
   const fs::path dir = scratch("kill-restart");
@@ -81,16 +87,18 @@ TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
   const auto fleet = dds("faults_kill", 170);
   const double timeout = 2.0;
   std::vector<Child> children;
-  children.push_back(start("coordinator",
-                           cat({"coordinator", kSmall, "--episodes", "600", "--iterations", "1", "--bounds", "adaptive",
-                                "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25"},
-                               fleet),
-                           dir / "coordinator.log"));
+  children.push_back(start(
+      "coordinator",
+      cat({"coordinator", kSmall, "--episodes", "600", "--iterations", "1", "--bounds", "adaptive",
+           "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25"},
+          fleet),
+      dir / "coordinator.log"));
   start_robots(children, kSmall, state, fleet, dir);
   ASSERT_TRUE(wait_for_checkpoint(state, "g2", 80)) << slurp(dir / "coordinator.log");
   ASSERT_EQ(kill(children[3].pid, SIGKILL), 0);  // g2, by its own PID
   const auto killed_at = Clock::now();
-  ASSERT_TRUE(wait_for(dir / "coordinator.log", "robot g2 FAILED", 30s)) << slurp(dir / "coordinator.log");
+  ASSERT_TRUE(wait_for(dir / "coordinator.log", "robot g2 FAILED", 30s))
+      << slurp(dir / "coordinator.log");
   const double latency = std::chrono::duration<double>(Clock::now() - killed_at).count();
   std::cout << "detection latency " << latency << " s (robot timeout " << timeout << " s)\n";
   RecordProperty("detection_latency_seconds", std::to_string(latency));
@@ -101,8 +109,10 @@ TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
   // What the restarted robot must resume: the file as the killed process left it.
   const std::string saved = slurp(state / "g2.state");
   const long long done = checkpoint_number(saved, "episodes");
-  children.push_back(start("g2 again", cat({"robot", kSmall, "--id", "g2", "--state-dir", state.string(),
-                                            "--coordinator-timeout", "60"}, fleet),
+  children.push_back(start("g2 again",
+                           cat({"robot", kSmall, "--id", "g2", "--state-dir", state.string(),
+                                "--coordinator-timeout", "60"},
+                               fleet),
                            dir / "g2-again.log"));
   supervise(children, Clock::now() + 120s, 3s, 0, 20s);
   EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
@@ -115,21 +125,26 @@ TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
   // it had not sent yet (the checkpoint goes to disk before the outcome goes out).
   const std::string summary = slurp(dir / "out/summary.txt");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(summary, m, std::regex("failure: robot g2 from episode (\\d+): no (stats|outcome)")))
+  ASSERT_TRUE(std::regex_search(
+      summary, m, std::regex("failure: robot g2 from episode (\\d+): no (stats|outcome)")))
       << summary;
   const long long failed_at = std::stoll(m[1]);
   EXPECT_TRUE(failed_at == done || failed_at == done - 1) << failed_at << " vs checkpoint " << done;
-  EXPECT_NE(summary.find("re-plan of episode " + std::to_string(failed_at) + " (failed: g2)"), std::string::npos)
+  EXPECT_NE(summary.find("re-plan of episode " + std::to_string(failed_at) + " (failed: g2)"),
+            std::string::npos)
       << summary;
-  ASSERT_TRUE(std::regex_search(summary, m, std::regex("restart: robot g2 back from episode (\\d+)"))) << summary;
+  ASSERT_TRUE(
+      std::regex_search(summary, m, std::regex("restart: robot g2 back from episode (\\d+)")))
+      << summary;
   EXPECT_GT(std::stoll(m[1]), failed_at);
   // The restarted process resumed exactly the file's counts (summed here from the file itself).
   const std::string again = slurp(dir / "g2-again.log");
-  EXPECT_NE(again.find("from its checkpoint after " + std::to_string(done) + " episodes (sum n = " +
-                       std::to_string(checkpoint_sum(saved, "n")) + ", sum n_S = " +
-                       std::to_string(checkpoint_sum(saved, "n_success")) + ","),
+  EXPECT_NE(again.find("from its checkpoint after " + std::to_string(done) +
+                       " episodes (sum n = " + std::to_string(checkpoint_sum(saved, "n")) +
+                       ", sum n_S = " + std::to_string(checkpoint_sum(saved, "n_success")) + ","),
             std::string::npos)
-      << again << "\n" << saved.substr(0, 400);
+      << again << "\n"
+      << saved.substr(0, 400);
   // Its last checkpoint is that of the run's end, and it learned on from the resumed counts.
   const std::string final_state = slurp(state / "g2.state");
   EXPECT_EQ(checkpoint_number(final_state, "episodes"), 600);
@@ -151,19 +166,22 @@ TEST(FleetFaults, RobotsLeftBelowTheThresholdsStopTheRunWithAReport) {
   const fs::path dir = scratch("kill-stop");
   const auto fleet = dds("faults_stop", 171);
   std::vector<Child> children;
-  children.push_back(start("coordinator",
-                           cat({"coordinator", kTight, "--episodes", "400", "--iterations", "1", "--bounds", "static",
-                                "--robot-timeout", "1.5", "--out", (dir / "out").string(), "--format", "json"},
-                               fleet),
-                           dir / "coordinator.log"));
+  children.push_back(start(
+      "coordinator",
+      cat({"coordinator", kTight, "--episodes", "400", "--iterations", "1", "--bounds", "static",
+           "--robot-timeout", "1.5", "--out", (dir / "out").string(), "--format", "json"},
+          fleet),
+      dir / "coordinator.log"));
   start_robots(children, kTight, dir / "state", fleet, dir);
   ASSERT_TRUE(wait_for_checkpoint(dir / "state", "d1", 40)) << slurp(dir / "coordinator.log");
   ASSERT_EQ(kill(children[1].pid, SIGKILL), 0);  // the drone d1
   supervise(children, Clock::now() + 90s, 3s, 0, 20s);
   const std::string log = slurp(dir / "coordinator.log");
   EXPECT_EQ(children[0].exit_code, 1) << log;
-  EXPECT_NE(log.find("the run stopped: static bounds, iteration 0, episode "), std::string::npos) << log;
-  EXPECT_NE(log.find("allocation infeasible with the static lower bounds (Assumption 2 fails) for the 2 robot(s) left"),
+  EXPECT_NE(log.find("the run stopped: static bounds, iteration 0, episode "), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("allocation infeasible with the static lower bounds (Assumption 2 fails) for "
+                     "the 2 robot(s) left"),
             std::string::npos)
       << log;
   // The results so far are written, the stop and the failure in them.
@@ -171,7 +189,8 @@ TEST(FleetFaults, RobotsLeftBelowTheThresholdsStopTheRunWithAReport) {
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   const std::string summary = slurp(dir / "out/summary.txt");
   EXPECT_NE(summary.find("failure: robot d1 from episode"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("STOPPED: static bounds, iteration 0, episode"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("STOPPED: static bounds, iteration 0, episode"), std::string::npos)
+      << summary;
   EXPECT_NE(log.find("\"stopped\":"), std::string::npos) << log;  // --format json says it too
   EXPECT_NE(log.find("\"failures\":"), std::string::npos) << log;
   // The robots left were told the run was aborted and left by themselves.
@@ -188,43 +207,59 @@ long long ignored(const std::string& summary, const std::string& reason) {
 
 TEST(FleetFaults, InjectedBadMessagesAreDroppedCountedAndChangeNothing) {
   const fs::path dir = scratch("inject");
-  const std::vector<std::string> flags{"--episodes", "2000", "--iterations", "1", "--bounds", "adaptive", "--seed", "4",
+  const std::vector<std::string> flags{"--episodes",     "2000",     "--iterations", "1",
+                                       "--bounds",       "adaptive", "--seed",       "4",
                                        "--certificates", "every=40"};
-  ASSERT_EQ(run(cat({"simulate", kSmall, "--out", (dir / "simulate").string()}, flags), dir / "simulate.log"), 0)
+  ASSERT_EQ(run(cat({"simulate", kSmall, "--out", (dir / "simulate").string()}, flags),
+                dir / "simulate.log"),
+            0)
       << slurp(dir / "simulate.log");
   const auto fleet = dds("faults_inject", 172);
   std::vector<Child> children;
-  children.push_back(start("coordinator", cat({"coordinator", kSmall, "--out", (dir / "fleet").string()}, flags, fleet),
-                           dir / "coordinator.log"));
-  children.push_back(start("robots", cat({"robot", kSmall, "--id", "d1", "g1", "g2"}, fleet), dir / "robots.log"));
+  children.push_back(start(
+      "coordinator", cat({"coordinator", kSmall, "--out", (dir / "fleet").string()}, flags, fleet),
+      dir / "coordinator.log"));
+  children.push_back(
+      start("robots", cat({"robot", kSmall, "--id", "d1", "g1", "g2"}, fleet), dir / "robots.log"));
   Child injector;
   injector.name = "fault injector";
   injector.log = (dir / "injector.log").string();
   std::string error;
-  const std::vector<std::string> argv{TWTLKIT_FAULT_INJECTOR, "--fleet", fleet[1], "--domain", fleet[3], "--rounds", "20",
-                                      "--timeout", "60"};
+  const std::vector<std::string> argv{TWTLKIT_FAULT_INJECTOR,
+                                      "--fleet",
+                                      fleet[1],
+                                      "--domain",
+                                      fleet[3],
+                                      "--rounds",
+                                      "20",
+                                      "--timeout",
+                                      "60"};
   ASSERT_TRUE(spawn(injector, argv, error)) << error;
   children.push_back(injector);
   supervise(children, Clock::now() + 120s, 3s, 0, 20s);
   EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
   EXPECT_EQ(children[1].exit_code, 0) << slurp(dir / "robots.log");
   ASSERT_EQ(children[2].exit_code, 0) << slurp(dir / "injector.log");
-  // Nothing changed: the run's outputs are simulate's (same seed), allocations of the certificates too.
+  // Nothing changed: the run's outputs are simulate's (same seed), allocations of the certificates
+  // too.
   for (const char* f : {"rates.csv", "rewards.csv", "shares.csv"})
     EXPECT_EQ(slurp(dir / "fleet" / f), slurp(dir / "simulate" / f)) << f;
   std::size_t compared = 0;
   for (const auto& e : fs::directory_iterator(dir / "simulate/certificates")) {
     if (e.path().filename() == "static-bounds.json") continue;
-    const std::string a = slurp(e.path()), b = slurp(dir / "fleet/certificates" / e.path().filename());
+    const std::string a = slurp(e.path()),
+                      b = slurp(dir / "fleet/certificates" / e.path().filename());
     const std::regex seconds("\"solve_seconds\": *[0-9.e+-]+");
-    EXPECT_EQ(std::regex_replace(a, seconds, ""), std::regex_replace(b, seconds, "")) << e.path().filename();
+    EXPECT_EQ(std::regex_replace(a, seconds, ""), std::regex_replace(b, seconds, ""))
+        << e.path().filename();
     ++compared;
   }
   EXPECT_EQ(compared, 50u);
   // Every injected message was dropped and counted by its reason (20 rounds of each).
   const std::string summary = slurp(dir / "fleet/summary.txt");
   EXPECT_EQ(ignored(summary, "rejected: not finite"), 20) << summary;
-  EXPECT_EQ(ignored(summary, "rejected: out of range"), 40) << summary;  // a bound and an outcome's task
+  EXPECT_EQ(ignored(summary, "rejected: out of range"), 40)
+      << summary;  // a bound and an outcome's task
   EXPECT_EQ(ignored(summary, "rejected: wrong number of tasks"), 20) << summary;
   EXPECT_EQ(ignored(summary, "rejected: unknown robot"), 20) << summary;
   EXPECT_EQ(ignored(summary, "rejected: wrong run"), 20) << summary;
@@ -234,18 +269,21 @@ TEST(FleetFaults, InjectedBadMessagesAreDroppedCountedAndChangeNothing) {
   EXPECT_NE(log.find("refused robot 'r9'"), std::string::npos) << log;
   // The robots dropped the NaN assignment (each of the 20, logged).
   const std::string robots = slurp(dir / "robots.log");
-  EXPECT_NE(robots.find("(not finite): assignment of robot d1, episode 1: P[0] is nan"), std::string::npos) << robots;
+  EXPECT_NE(robots.find("(not finite): assignment of robot d1, episode 1: P[0] is nan"),
+            std::string::npos)
+      << robots;
 }
 
 TEST(FleetFaults, StalledRobotIsCountedOutThenRejoinsByItself) {
   const fs::path dir = scratch("stall");
   const auto fleet = dds("faults_stall", 174);
   std::vector<Child> children;
-  children.push_back(start("coordinator",
-                           cat({"coordinator", kSmall, "--episodes", "1500", "--iterations", "1", "--bounds", "adaptive",
-                                "--robot-timeout", "1", "--out", (dir / "out").string()},
-                               fleet),
-                           dir / "coordinator.log"));
+  children.push_back(
+      start("coordinator",
+            cat({"coordinator", kSmall, "--episodes", "1500", "--iterations", "1", "--bounds",
+                 "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
+                fleet),
+            dir / "coordinator.log"));
   start_robots(children, kSmall, dir / "state", fleet, dir);
   ASSERT_TRUE(wait_for_checkpoint(dir / "state", "g1", 60)) << slurp(dir / "coordinator.log");
   ASSERT_EQ(kill(children[2].pid, SIGSTOP), 0);  // g1 stalls (by its own PID)
@@ -255,8 +293,9 @@ TEST(FleetFaults, StalledRobotIsCountedOutThenRejoinsByItself) {
   supervise(children, Clock::now() + 90s, 3s, 0, 20s);
   EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
   EXPECT_EQ(children[2].exit_code, 0) << slurp(dir / "g1.log");
-  EXPECT_NE(slurp(dir / "g1.log").find("counts this robot out of the run; announcing again to rejoin"),
-            std::string::npos)
+  EXPECT_NE(
+      slurp(dir / "g1.log").find("counts this robot out of the run; announcing again to rejoin"),
+      std::string::npos)
       << slurp(dir / "g1.log");
   const std::string summary = slurp(dir / "out/summary.txt");
   EXPECT_EQ(occurrences(summary, "  failure: robot g1 from episode "), 1u) << summary;
@@ -264,7 +303,6 @@ TEST(FleetFaults, StalledRobotIsCountedOutThenRejoinsByItself) {
   // Same process, nothing lost: it ends the run with the others.
   EXPECT_EQ(checkpoint_number(slurp(dir / "state/g1.state"), "episodes"), 1500);
 }
-
 
 // The soak test: a run with random robot kills (SIGKILL) and restarts from the state dir every few
 // hundred episodes; nothing is lost — every kill is one failure and one restart in the summary,
@@ -278,11 +316,12 @@ TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
   const auto fleet = dds("faults_soak", 173);
   const std::vector<std::string> ids{"d1", "g1", "g2"};
   std::vector<Child> children;
-  children.push_back(start("coordinator",
-                           cat({"coordinator", kSmall, "--episodes", std::to_string(episodes), "--iterations", "1",
-                                "--bounds", "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
-                               fleet),
-                           dir / "coordinator.log"));
+  children.push_back(
+      start("coordinator",
+            cat({"coordinator", kSmall, "--episodes", std::to_string(episodes), "--iterations", "1",
+                 "--bounds", "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
+                fleet),
+            dir / "coordinator.log"));
   start_robots(children, kSmall, state, fleet, dir);
   std::vector<std::size_t> process_of{1, 2, 3};  // the current process of each robot
   std::mt19937 random(20261217);
@@ -309,7 +348,8 @@ TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
     }
     if (!due) break;
     ASSERT_EQ(kill(children[process_of[r]].pid, SIGKILL), 0);
-    const std::string failed = "robot " + id + " FAILED", back = "robot " + id + " rejoins at episode";
+    const std::string failed = "robot " + id + " FAILED",
+                      back = "robot " + id + " rejoins at episode";
     const std::size_t failures_before = occurrences(slurp(dir / "coordinator.log"), failed);
     const std::size_t rejoins_before = occurrences(slurp(dir / "coordinator.log"), back);
     bool detected = false;
@@ -320,8 +360,10 @@ TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
     ASSERT_TRUE(detected) << slurp(dir / "coordinator.log");
     const fs::path log = dir / (id + "-" + std::to_string(kills.size()) + ".log");
     kills.push_back({id, slurp(state / (id + ".state")), log.string()});
-    children.push_back(start(id + " again", cat({"robot", kSmall, "--id", id, "--state-dir", state.string(),
-                                                 "--coordinator-timeout", "60"}, fleet),
+    children.push_back(start(id + " again",
+                             cat({"robot", kSmall, "--id", id, "--state-dir", state.string(),
+                                  "--coordinator-timeout", "60"},
+                                 fleet),
                              log));
     process_of[r] = children.size() - 1;
     bool rejoined = false;
@@ -330,24 +372,28 @@ TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
       std::this_thread::sleep_for(10ms);
     }
     ASSERT_TRUE(rejoined) << slurp(dir / "coordinator.log");
-    next_kill = checkpoint_number(kills.back().saved, "episodes") + 150 + static_cast<long long>(random() % 250);
+    next_kill = checkpoint_number(kills.back().saved, "episodes") + 150 +
+                static_cast<long long>(random() % 250);
   }
   supervise(children, std::max(deadline, Clock::now() + 30s), 3s, 0, 20s);
   EXPECT_EQ(children[0].exit_code, 0) << slurp(dir / "coordinator.log");
   EXPECT_GE(kills.size(), 2u) << "the run ended before the kills";
   for (std::size_t r = 0; r < ids.size(); ++r) {
     EXPECT_EQ(children[process_of[r]].exit_code, 0) << slurp(children[process_of[r]].log);
-    EXPECT_EQ(checkpoint_number(slurp(state / (ids[r] + ".state")), "episodes"), episodes) << ids[r];
+    EXPECT_EQ(checkpoint_number(slurp(state / (ids[r] + ".state")), "episodes"), episodes)
+        << ids[r];
   }
   const std::string summary = slurp(dir / "out/summary.txt");
   EXPECT_EQ(occurrences(summary, "  failure: robot "), kills.size()) << summary;
   EXPECT_EQ(occurrences(summary, "  restart: robot "), kills.size()) << summary;
   for (const Kill& k : kills) {
     const std::string again = slurp(k.log);
-    EXPECT_NE(again.find("from its checkpoint after " + std::to_string(checkpoint_number(k.saved, "episodes")) +
-                         " episodes (sum n = " + std::to_string(checkpoint_sum(k.saved, "n")) + ", sum n_S = " +
-                         std::to_string(checkpoint_sum(k.saved, "n_success")) + ","),
-              std::string::npos)
+    EXPECT_NE(
+        again.find("from its checkpoint after " +
+                   std::to_string(checkpoint_number(k.saved, "episodes")) +
+                   " episodes (sum n = " + std::to_string(checkpoint_sum(k.saved, "n")) +
+                   ", sum n_S = " + std::to_string(checkpoint_sum(k.saved, "n_success")) + ","),
+        std::string::npos)
         << again;
   }
   std::smatch m;

@@ -49,14 +49,16 @@ inline Child start(const std::string& name, std::vector<std::string> args, const
 }
 
 /// Runs twtlkit to the end (bounded): its exit code, output in `log`.
-inline int run(const std::vector<std::string>& args, const fs::path& log, std::chrono::seconds limit = 240s) {
+inline int run(const std::vector<std::string>& args, const fs::path& log,
+               std::chrono::seconds limit = 240s) {
   std::vector<Child> c{start("twtlkit", args, log)};
   supervise(c, Clock::now() + limit, 3s, 0, 0ms);
   return c[0].killed ? -1 : c[0].exit_code.value_or(-1);
 }
 
 /// Waits (bounded) until `file` contains `text`.
-inline bool wait_for(const fs::path& file, const std::string& text, std::chrono::seconds limit = 60s) {
+inline bool wait_for(const fs::path& file, const std::string& text,
+                     std::chrono::seconds limit = 60s) {
   const auto deadline = Clock::now() + limit;
   while (Clock::now() < deadline) {
     if (slurp(file).find(text) != std::string::npos) return true;
@@ -64,7 +66,6 @@ inline bool wait_for(const fs::path& file, const std::string& text, std::chrono:
   }
   return false;
 }
-
 
 inline std::vector<std::string> dds(const std::string& fleet, int domain) {
   return {"--fleet", fleet, "--domain", std::to_string(domain)};
@@ -75,6 +76,5 @@ std::vector<std::string> cat(std::vector<std::string> a, const V&... more) {
   (a.insert(a.end(), more.begin(), more.end()), ...);
   return a;
 }
-
 
 }  // namespace twtlkit::cli

@@ -28,7 +28,7 @@ struct RobotCheckpoint {
   std::string run_id;               ///< the coordinator's run (Envelope::run_id)
   std::uint64_t episodes_done = 0;  ///< the next episode the robot would run
   LearnedState learned;
-  std::string stream;               ///< the random stream's state (mdp::Rng, operator<<)
+  std::string stream;  ///< the random stream's state (mdp::Rng, operator<<)
   friend bool operator==(const RobotCheckpoint&, const RobotCheckpoint&) = default;
 };
 
