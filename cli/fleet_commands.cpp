@@ -114,9 +114,10 @@ void register_coordinator(CLI::App& app, Context& context) {
   auto cf = std::make_shared<CoordinatorFlags>();
   add_run_options(cmd, *req, *flags);
   add_dds_options(cmd, cf->dds, false);
-  cmd->add_option("--robot-timeout", cf->robot_timeout,
-                  "seconds a robot that owes a message may stay silent before it is out of the run (failed; "
-                  "the run goes on with the others, re-planned)")
+  cmd->add_option(
+         "--robot-timeout", cf->robot_timeout,
+         "seconds a robot that owes a message may stay silent before it is out of the run (failed; "
+         "the run goes on with the others, re-planned)")
       ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
   cmd->add_option("--startup-timeout", cf->startup_timeout,
@@ -139,9 +140,10 @@ void register_coordinator(CLI::App& app, Context& context) {
     const fleet::dds::LogSink log = stderr_log("twtlkit coordinator: ");
     alloc::SolveOptions replan_options;
     replan_options.local_solver = req->solver;
-    req->run_case_one = [po = *po, cf, sha, log, replan_options](const fleet::SimulationSetup& setup,
-                                                 const fleet::CaseOneOptions& options,
-                                                 const fleet::AllocationSolver& solver) {
+    req->run_case_one = [po = *po, cf, sha, log, replan_options](
+                            const fleet::SimulationSetup& setup,
+                            const fleet::CaseOneOptions& options,
+                            const fleet::AllocationSolver& solver) {
       if (!setup.failures.empty())
         throw std::invalid_argument(
             "the scenario scripts robot failures; over DDS robots fail for real, so run it with "
@@ -162,7 +164,8 @@ void register_coordinator(CLI::App& app, Context& context) {
             [&](const fleet::SimulationOptions& so, const fleet::EpisodeCallback& cb,
                 const fleet::CertificateSink& sink) {
               // Robot processes that die are re-planned around (Remark 3, alloc::replan).
-              return fleet::run_loop(setup, so, solver, link, fleet::stochastic_replanner(replan_options), cb, sink);
+              return fleet::run_loop(setup, so, solver, link,
+                                     fleet::stochastic_replanner(replan_options), cb, sink);
             });
         link.finish(result.stopped.empty(), result.stopped);
         const fleet::dds::LinkCounters c = link.counters();
@@ -171,7 +174,8 @@ void register_coordinator(CLI::App& app, Context& context) {
                                    {"from an unaccepted sender", c.foreign}};
         for (std::size_t r = 0; r < fleet::kRejectReasons; ++r)
           result.ignored_messages.emplace_back(
-              std::string("rejected: ") + fleet::reject_reason_name(static_cast<fleet::RejectReason>(r)),
+              std::string("rejected: ") +
+                  fleet::reject_reason_name(static_cast<fleet::RejectReason>(r)),
               c.rejected.by_reason[r]);
         log(fmt::format("finished; messages ignored: {} duplicate, {} stale, {} from unaccepted "
                         "senders; {} assignments resent; {} rejected; {} claims refused",
@@ -273,7 +277,8 @@ int run_robots(const RobotFlags& f) {
     std::error_code ec;
     std::filesystem::create_directories(f.state_dir, ec);
     if (ec) {
-      std::cerr << "error: " << f.state_dir << ": cannot create directory: " << ec.message() << "\n";
+      std::cerr << "error: " << f.state_dir << ": cannot create directory: " << ec.message()
+                << "\n";
       return 2;
     }
     for (std::size_t j = 0; j < nodes.size(); ++j) {
@@ -292,13 +297,14 @@ int run_robots(const RobotFlags& f) {
       saved[j] = std::move(r.checkpoint);
     }
     for (std::size_t j = 0; j < nodes.size(); ++j) {
-      robot_options[j].resume = [&saved, &log, j, id = nodes[j].id()](const std::string& run_id)
-          -> std::optional<fleet::RobotCheckpoint> {
+      robot_options[j].resume =
+          [&saved, &log, j,
+           id = nodes[j].id()](const std::string& run_id) -> std::optional<fleet::RobotCheckpoint> {
         std::optional<fleet::RobotCheckpoint> c = std::move(saved[j]);
         saved[j].reset();  // used once: a later run starts fresh
         if (c && c->run_id != run_id) {
-          log("robot " + id + ": its checkpoint is of run " + c->run_id + ", the coordinator runs " + run_id +
-              ": starting this run fresh");
+          log("robot " + id + ": its checkpoint is of run " + c->run_id +
+              ", the coordinator runs " + run_id + ": starting this run fresh");
           return std::nullopt;
         }
         return c;
@@ -330,10 +336,11 @@ int run_robots(const RobotFlags& f) {
   int rc = 0;
   for (std::size_t j = 0; j < nodes.size(); ++j) {
     const fleet::dds::RobotReport& r = reports[j];
-    log(fmt::format("robot {}: {} ({}); {} runs, {} episodes{}, {} retries, {} stale assignments, {} rejected",
-                    nodes[j].id(), fleet::dds::robot_exit_name(r.exit), r.detail, r.runs, r.episodes,
-                    r.resumed ? fmt::format(" (resumed after episode {})", r.resumed_from) : std::string(),
-                    r.retries, r.duplicates, r.rejected.total()));
+    log(fmt::format(
+        "robot {}: {} ({}); {} runs, {} episodes{}, {} retries, {} stale assignments, {} rejected",
+        nodes[j].id(), fleet::dds::robot_exit_name(r.exit), r.detail, r.runs, r.episodes,
+        r.resumed ? fmt::format(" (resumed after episode {})", r.resumed_from) : std::string(),
+        r.retries, r.duplicates, r.rejected.total()));
     if (r.exit != fleet::dds::RobotExit::Finished) rc = 1;
   }
   return rc;
@@ -356,9 +363,10 @@ void register_robot(CLI::App& app, Context& context) {
                   "seconds without a word from the coordinator before giving up")
       ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
-  cmd->add_option("--state-dir", f->state_dir,
-                  "directory of the robots' checkpoints (<id>.state, written atomically after every "
-                  "episode); a robot started again with it resumes its run where it left off");
+  cmd->add_option(
+      "--state-dir", f->state_dir,
+      "directory of the robots' checkpoints (<id>.state, written atomically after every "
+      "episode); a robot started again with it resumes its run where it left off");
   cmd->callback([&context, f] { context.exit_code = run_robots(*f); });
 }
 

@@ -174,8 +174,8 @@ bool write_text(const std::string& path, const std::string& content, bool overwr
 }
 
 bool write_durable(const std::string& path, const std::string& content, std::string& error) {
-  // temporary file, write, fsync, rename over the old one, fsync the directory: after a crash at any
-  // point the path holds the old content or the new one, never a mix (POSIX rename is atomic).
+  // temporary file, write, fsync, rename over the old one, fsync the directory: after a crash at
+  // any point the path holds the old content or the new one, never a mix (POSIX rename is atomic).
   const std::filesystem::path target(path);
   const std::string temporary = path + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

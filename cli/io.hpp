@@ -46,7 +46,8 @@ class InputText {
 /// Replaces `path` with `content` durably and atomically (PATH.tmp, fsync, rename, fsync of the
 /// directory): readers and a crash see the old file or the new one, never half of one. Returns
 /// false with `error` set on any failure. For checkpoints.
-[[nodiscard]] bool write_durable(const std::string& path, const std::string& content, std::string& error);
+[[nodiscard]] bool write_durable(const std::string& path, const std::string& content,
+                                 std::string& error);
 
 /// Checks, before a long computation, that write_text(path, …, overwrite) will not refuse: "-"
 /// is always fine; an existing path needs `overwrite` (the same message as write_text); a

@@ -168,11 +168,17 @@ nlohmann::json summary_json(const fleet::CaseOneResult& r) {
     for (const fleet::IterationEvents& ev : run.events) {
       const char* bounds = fleet::bound_kind_name(run.bounds);
       for (const fleet::FailureRecord& f : ev.failures)
-        failures.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"robot", robot(f.robot)},
-                            {"episode", f.episode}, {"cause", f.cause}});
+        failures.push_back({{"bounds", bounds},
+                            {"iteration", ev.iteration},
+                            {"robot", robot(f.robot)},
+                            {"episode", f.episode},
+                            {"cause", f.cause}});
       for (const fleet::RestartRecord& x : ev.restarts)
-        restarts.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"robot", robot(x.robot)},
-                            {"episode", x.episode}, {"detail", x.detail}});
+        restarts.push_back({{"bounds", bounds},
+                            {"iteration", ev.iteration},
+                            {"robot", robot(x.robot)},
+                            {"episode", x.episode},
+                            {"detail", x.detail}});
       for (const fleet::ReplanRecord& p : ev.replans) {
         nlohmann::json failed = nlohmann::json::array(), affected = nlohmann::json::array(),
                        residual = nlohmann::json::object();
@@ -180,9 +186,15 @@ nlohmann::json summary_json(const fleet::CaseOneResult& r) {
         for (fleet::TaskId k : p.affected) affected.push_back(r.task_names.at(k.index()));
         for (std::size_t k = 0; k < p.residual_thresholds.size(); ++k)
           residual[r.task_names.at(k)] = p.residual_thresholds[k];
-        replans.push_back({{"bounds", bounds}, {"iteration", ev.iteration}, {"episode", p.episode},
-                           {"failed", failed}, {"affected_tasks", affected}, {"residual_thresholds", residual},
-                           {"feasible", p.feasible}, {"executed", p.executed}, {"message", p.message}});
+        replans.push_back({{"bounds", bounds},
+                           {"iteration", ev.iteration},
+                           {"episode", p.episode},
+                           {"failed", failed},
+                           {"affected_tasks", affected},
+                           {"residual_thresholds", residual},
+                           {"feasible", p.feasible},
+                           {"executed", p.executed},
+                           {"message", p.message}});
       }
     }
   j["failures"] = failures;
@@ -395,7 +407,8 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
     if (certificates_written) out << " (" << certificates_written << " certificates)";
     out << "\n";
   }
-  if (exit_code != 0) err << "error: " << req.scenario_file << ": the run stopped: " << result.stopped << "\n";
+  if (exit_code != 0)
+    err << "error: " << req.scenario_file << ": the run stopped: " << result.stopped << "\n";
   return exit_code;
 }
 

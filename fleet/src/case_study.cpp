@@ -140,7 +140,8 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
   std::vector<std::vector<double>> it_rates;
   std::vector<double> it_rewards;
   double alloc_sum = 0.0, alloc_cpu_sum = 0.0;
-  std::vector<std::uint64_t> iterations_at(options.episodes, 0);  // iterations that reached episode e
+  std::vector<std::uint64_t> iterations_at(options.episodes,
+                                           0);  // iterations that reached episode e
   for (std::uint64_t m = 0; m < options.iterations; ++m) {
     const SimulationResult& res = results[r * options.iterations + m];
     if (!res.failures.empty() || !res.restarts.empty() || !res.replans.empty())
@@ -180,7 +181,8 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
   // when every iteration ran, which leaves these numbers untouched).
   for (std::uint64_t e = 0; e < options.episodes; ++e)
     if (iterations_at[e] > 0 && iterations_at[e] != options.iterations)
-      run.reward_curve[e] *= static_cast<double>(options.iterations) / static_cast<double>(iterations_at[e]);
+      run.reward_curve[e] *=
+          static_cast<double>(options.iterations) / static_cast<double>(iterations_at[e]);
   for (std::uint64_t w = 0; w < n_windows; ++w) {
     const std::uint64_t len =
         std::min(window_length, options.episodes - w * window_length) * options.iterations;
@@ -245,7 +247,8 @@ CaseOneResult run_case_one(const SimulationSetup& setup, const CaseOneOptions& o
   AllocationTotals totals;
   for (std::size_t j = 0; j < results.size() && out.stopped.empty(); ++j)
     if (!results[j].stopped.empty())
-      out.stopped = fmt::format("{} bounds, iteration {}, {}", bound_kind_name(options.bounds[j / options.iterations]),
+      out.stopped = fmt::format("{} bounds, iteration {}, {}",
+                                bound_kind_name(options.bounds[j / options.iterations]),
                                 j % options.iterations, results[j].stopped);
   for (std::size_t r = 0; r < options.bounds.size(); ++r)
     out.runs.push_back(summarize_run(setup, options, results, r, window_length, out, totals));
@@ -354,30 +357,38 @@ std::string case_two_csv(const std::vector<CaseTwoPoint>& points) {
 std::string run_events_text(const CaseOneResult& result) {
   std::string out;
   auto robot = [&](RobotId i) {
-    return i.index() < result.robot_names.size() ? result.robot_names[i.index()] : std::to_string(i.value());
+    return i.index() < result.robot_names.size() ? result.robot_names[i.index()]
+                                                 : std::to_string(i.value());
   };
   for (const RunSummary& run : result.runs)
     for (const IterationEvents& ev : run.events) {
       out += fmt::format("\n{} bounds, iteration {}:\n", bound_kind_name(run.bounds), ev.iteration);
       for (const FailureRecord& f : ev.failures)
-        out += fmt::format("  failure: robot {} from episode {}: {}\n", robot(f.robot), f.episode, f.cause);
+        out += fmt::format("  failure: robot {} from episode {}: {}\n", robot(f.robot), f.episode,
+                           f.cause);
       for (const RestartRecord& r : ev.restarts)
-        out += fmt::format("  restart: robot {} back from episode {}: {}\n", robot(r.robot), r.episode, r.detail);
+        out += fmt::format("  restart: robot {} back from episode {}: {}\n", robot(r.robot),
+                           r.episode, r.detail);
       for (const ReplanRecord& p : ev.replans) {
         std::string failed, affected, residual;
         for (RobotId i : p.failed) failed += (failed.empty() ? "" : ", ") + robot(i);
-        for (TaskId k : p.affected) affected += (affected.empty() ? "" : ", ") + result.task_names.at(k.index());
+        for (TaskId k : p.affected)
+          affected += (affected.empty() ? "" : ", ") + result.task_names.at(k.index());
         for (std::size_t k = 0; k < p.residual_thresholds.size(); ++k)
-          residual += fmt::format("{}{}={}", k ? ", " : "", result.task_names.at(k), p.residual_thresholds[k]);
-        out += fmt::format("  re-plan of episode {} (failed: {}): affected tasks [{}], residual thresholds [{}], "
-                           "{}{}\n",
-                           p.episode, failed, affected, residual, p.feasible ? "feasible" : "infeasible",
-                           p.executed ? ", executed" : ", not executed (every live robot had already run the episode)");
+          residual += fmt::format("{}{}={}", k ? ", " : "", result.task_names.at(k),
+                                  p.residual_thresholds[k]);
+        out += fmt::format(
+            "  re-plan of episode {} (failed: {}): affected tasks [{}], residual thresholds [{}], "
+            "{}{}\n",
+            p.episode, failed, affected, residual, p.feasible ? "feasible" : "infeasible",
+            p.executed ? ", executed"
+                       : ", not executed (every live robot had already run the episode)");
       }
     }
   if (!result.ignored_messages.empty()) {
     out += "\nmessages ignored or rejected:";
-    for (const auto& [reason, count] : result.ignored_messages) out += fmt::format(" {} {};", reason, count);
+    for (const auto& [reason, count] : result.ignored_messages)
+      out += fmt::format(" {} {};", reason, count);
     out.back() = '\n';
   }
   if (!result.stopped.empty()) out += "\nSTOPPED: " + result.stopped + "\n";

@@ -105,8 +105,10 @@ std::string shortfall(const AllocationProblem& problem) {
     const double reach = report.max_probability.at(k.index());
     const double p = problem.tasks[k.index()].threshold.value;
     char line[256];
-    std::snprintf(line, sizeof line, "%stask %s reaches at most %.6g with every robot on it, below P = %.6g by %.6g",
-                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach, p, p - reach);
+    std::snprintf(line, sizeof line,
+                  "%stask %s reaches at most %.6g with every robot on it, below P = %.6g by %.6g",
+                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach, p,
+                  p - reach);
     out += line;
   }
   if (out.empty())
@@ -115,8 +117,9 @@ std::string shortfall(const AllocationProblem& problem) {
     return out;
   for (std::size_t k = 0; k < problem.num_tasks(); ++k) {
     char part[128];
-    std::snprintf(part, sizeof part, "%s %s %.6g (P = %.6g)", k ? "," : "", problem.tasks[k].name.c_str(),
-                  report.max_probability.at(k), problem.tasks[k].threshold.value);
+    std::snprintf(part, sizeof part, "%s %s %.6g (P = %.6g)", k ? "," : "",
+                  problem.tasks[k].name.c_str(), report.max_probability.at(k),
+                  problem.tasks[k].threshold.value);
     out += part;
   }
   return out + "), but the solver found no allocation meeting them all together";
@@ -162,8 +165,10 @@ AllocationDecision Coordinator::allocate(const std::vector<RobotStats>& stats) {
   SolveReply r = solver_(d.problem, warm);
   d.solve_seconds = elapsed();
   if (!r.feasible) {
-    std::string what = "allocation infeasible with the static lower bounds (Assumption 2 fails) for "
-                       "the " + std::to_string(stats.size()) + " robot(s) left: " + shortfall(d.problem);
+    std::string what =
+        "allocation infeasible with the static lower bounds (Assumption 2 fails) for "
+        "the " +
+        std::to_string(stats.size()) + " robot(s) left: " + shortfall(d.problem);
     if (!r.message.empty()) what += "; solver: " + r.message;
     if (!adaptive_message.empty()) what += "; with the adaptive bounds: " + adaptive_message;
     throw CoordinatorError(what);

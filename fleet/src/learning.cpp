@@ -37,8 +37,8 @@ std::size_t QTable::slot(std::size_t s, std::uint32_t a) const {
 
 void QTable::set_entries(std::span<const double> values) {
   if (values.size() != values_.size())
-    throw std::invalid_argument("QTable: " + std::to_string(values.size()) + " entries for a table of " +
-                                std::to_string(values_.size()));
+    throw std::invalid_argument("QTable: " + std::to_string(values.size()) +
+                                " entries for a table of " + std::to_string(values_.size()));
   values_.assign(values.begin(), values.end());
 }
 

@@ -192,11 +192,12 @@ void RobotAgent::restore(const LearnedState& st) {
   for (std::size_t k = 0; k < k_count; ++k) {
     if (st.values[k].size() != values_[k].size() || st.n[k].size() != states ||
         st.n_success[k].size() != states)
-      throw std::invalid_argument(who + "task " + std::to_string(k) + " has tables of the wrong size");
+      throw std::invalid_argument(who + "task " + std::to_string(k) +
+                                  " has tables of the wrong size");
     for (std::size_t s = 0; s < states; ++s)
       if (st.n_success[k][s] > st.n[k][s])
-        throw std::invalid_argument(who + "task " + std::to_string(k) + ", state " + std::to_string(s) +
-                                    ": more successes than episodes");
+        throw std::invalid_argument(who + "task " + std::to_string(k) + ", state " +
+                                    std::to_string(s) + ": more successes than episodes");
   }
   q_.set_entries(st.q);
   state_ = st.state;

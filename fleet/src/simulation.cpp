@@ -145,7 +145,8 @@ Replanner stochastic_replanner(alloc::SolveOptions base) {
   base.mode = alloc::Mode::Stochastic;
   // Remark 3 has one implementation, alloc::replan: the committed robots' rows are their realized
   // tasks (as replan_episode passes them), the free robots are re-allocated against residual
-  // thresholds computed exactly, and the combined allocation is checked exactly on the full problem.
+  // thresholds computed exactly, and the combined allocation is checked exactly on the full
+  // problem.
   return [base](const AllocationProblem& problem, const alloc::ReplanRequest& request,
                 const Allocation& current) {
     alloc::ReplanResult r = alloc::replan(problem, current, request, base);
@@ -173,8 +174,10 @@ ReplanRecord replan_episode(const Replanner& replanner, std::uint64_t episode,
   alloc::ReplanRequest request;
   for (std::size_t row = 0; row < decision.robots.size(); ++row) {
     const RobotId i = decision.robots[row];
-    if (std::find(failed.begin(), failed.end(), i) != failed.end()) request.failed.push_back(row_id(row));
-    else if (alive.at(i.index()) && role_of.at(i.index()).is_task()) request.committed.push_back(row_id(row));
+    if (std::find(failed.begin(), failed.end(), i) != failed.end())
+      request.failed.push_back(row_id(row));
+    else if (alive.at(i.index()) && role_of.at(i.index()).is_task())
+      request.committed.push_back(row_id(row));
   }
   // The replanner sees the committed robots' rows as their realized (sampled) task.
   Allocation realized = decision.allocation;
@@ -189,7 +192,8 @@ ReplanRecord replan_episode(const Replanner& replanner, std::uint64_t episode,
   record.allocation_cpu_seconds += thread_cpu_seconds() - c0;
   record.replanned = true;
   out.affected = std::move(report.affected);
-  for (const alloc::ExactValue& v : report.residual_thresholds) out.residual_thresholds.push_back(v.text);
+  for (const alloc::ExactValue& v : report.residual_thresholds)
+    out.residual_thresholds.push_back(v.text);
   out.message = std::move(report.message);
   out.feasible = report.allocation.has_value();
   if (report.allocation) decision.allocation = std::move(*report.allocation);

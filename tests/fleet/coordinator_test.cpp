@@ -170,30 +170,39 @@ TEST(SimCoordinator, RealSolverFallbackAndError) {
 namespace twtlkit::fleet {
 namespace {
 
-// The stop report of an infeasible allocation (Assumption 2 fails): per task 1 − Π(1 − L), hand-checked.
+// The stop report of an infeasible allocation (Assumption 2 fails): per task 1 − Π(1 − L),
+// hand-checked.
 TEST(SimCoordinator, ShortfallNamesTheTasksAndHowFarShort) {
-  // Task t: robots 0.5 and 0.5 reach at most 1 − 0.25 = 0.75 < 0.9 (short by 0.15); task u: 0.2, 0.2
-  // reach 0.36 ≥ 0.3, reachable alone.
-  const alloc::AllocationProblem p =
-      alloc::make_problem("p", {"t", "u"}, {0.9, 0.3}, {"a", "b"}, {1, 1, 0, 1, 1, 0}, {0.5, 0.2, 0.5, 0.2});
+  // Task t: robots 0.5 and 0.5 reach at most 1 − 0.25 = 0.75 < 0.9 (short by 0.15); task u: 0.2,
+  // 0.2 reach 0.36 ≥ 0.3, reachable alone.
+  const alloc::AllocationProblem p = alloc::make_problem("p", {"t", "u"}, {0.9, 0.3}, {"a", "b"},
+                                                         {1, 1, 0, 1, 1, 0}, {0.5, 0.2, 0.5, 0.2});
   const std::string s = shortfall(p);
-  EXPECT_NE(s.find("task t reaches at most 0.75 with every robot on it, below P = 0.9 by 0.15"), std::string::npos) << s;
+  EXPECT_NE(s.find("task t reaches at most 0.75 with every robot on it, below P = 0.9 by 0.15"),
+            std::string::npos)
+      << s;
   EXPECT_EQ(s.find("task u"), std::string::npos) << s;
   // Every task reachable alone: said so, with the most each reaches.
   const alloc::AllocationProblem q =
       alloc::make_problem("q", {"t"}, {0.7}, {"a", "b"}, {1, 0, 1, 0}, {0.5, 0.5});
-  EXPECT_NE(shortfall(q).find("every task is reachable alone (most reachable: t 0.75 (P = 0.7))"), std::string::npos)
+  EXPECT_NE(shortfall(q).find("every task is reachable alone (most reachable: t 0.75 (P = 0.7))"),
+            std::string::npos)
       << shortfall(q);
   // And the coordinator's error carries it.
   Coordinator c({"t", "u"}, {0.9, 0.3}, {"a", "b"}, {}, stochastic_solver());
-  RobotStats a{RobotId(0), mdp::MdpState(0), {TaskStats{1, 0.5, 0, 0.5, 0, 0, false, ""}, TaskStats{1, 0.2, 0, 0.2, 0, 0, false, ""}}, 0};
+  RobotStats a{
+      RobotId(0),
+      mdp::MdpState(0),
+      {TaskStats{1, 0.5, 0, 0.5, 0, 0, false, ""}, TaskStats{1, 0.2, 0, 0.2, 0, 0, false, ""}},
+      0};
   RobotStats b = a;
   b.robot = RobotId(1);
   try {
     (void)c.allocate({a, b});
     FAIL() << "expected CoordinatorError";
   } catch (const CoordinatorError& e) {
-    EXPECT_NE(std::string(e.what()).find("for the 2 robot(s) left: task t reaches at most 0.75"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("for the 2 robot(s) left: task t reaches at most 0.75"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -107,18 +107,21 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
         if (r.instance == bus.sender())
           return leave(RobotExit::Refused, "refused by the coordinator (" +
                                                std::string(refusal_reason_name(r.reason)) + "): " + r.detail);
-      const bool listed = std::any_of(status->accepted.begin(), status->accepted.end(),
-                                      [&](const RobotClaim& c) { return c.instance == bus.sender(); });
+      const bool listed =
+          std::any_of(status->accepted.begin(), status->accepted.end(),
+                      [&](const RobotClaim& c) { return c.instance == bus.sender(); });
       if (accepted && !listed && status->phase == RunPhase::Running) {
         // Found failed (silent past the robot timeout: stalled, or cut off): announce again and
         // rejoin at the coordinator's next episode boundary with everything learned so far.
         accepted = false;
         ++report.readmissions;
-        say(log, me + ": the coordinator counts this robot out of the run; announcing again to rejoin");
+        say(log,
+            me + ": the coordinator counts this robot out of the run; announcing again to rejoin");
       } else if (!accepted && listed) {
         accepted = true;
         say(log, me + ": accepted by the coordinator " + got.envelope.sender);
-        if (node.in_run() && started && next_episode < run.episodes) send({node.stats(next_episode)});
+        if (node.in_run() && started && next_episode < run.episodes)
+          send({node.stats(next_episode)});
       }
       if (status->phase == RunPhase::Finished)
         return leave(RobotExit::Finished, "the coordinator finished");
@@ -148,8 +151,8 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
             ns += saved->learned.n_success[k][c];
           }
         say(log, me + ": resumed run " + run_id + " from its checkpoint after " +
-                     std::to_string(saved->episodes_done) + " episodes (sum n = " + std::to_string(n) +
-                     ", sum n_S = " + std::to_string(ns) + ", cell " +
+                     std::to_string(saved->episodes_done) + " episodes (sum n = " +
+                     std::to_string(n) + ", sum n_S = " + std::to_string(ns) + ", cell " +
                      std::to_string(saved->learned.state.value()) + ")");
       } else {
         node.begin_run(run);
@@ -172,7 +175,8 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
       OutcomeMessage outcome = node.execute(*a);
       ++report.episodes;
       ++next_episode;
-      if (options.checkpoint) options.checkpoint(node.checkpoint(run_id, next_episode, options.scenario_sha256));
+      if (options.checkpoint)
+        options.checkpoint(node.checkpoint(run_id, next_episode, options.scenario_sha256));
       if (next_episode < run.episodes) send({std::move(outcome), node.stats(next_episode)});
       else send({std::move(outcome)});
     }
@@ -199,12 +203,13 @@ struct RobotLink::Impl {
   std::uint64_t current_episode = 0;  ///< nothing older is waited for
   LinkCounters counters;
   // Robot failures and restarts (issue 11).
-  bool running = false;                      ///< a run is in progress
-  std::vector<bool> failed;                  ///< out of the run (died, left)
-  std::vector<Clock::time_point> last_heard; ///< last message of the claimed instance
-  std::vector<bool> rejoining;               ///< re-admitted, not yet back in an episode
+  bool running = false;                       ///< a run is in progress
+  std::vector<bool> failed;                   ///< out of the run (died, left)
+  std::vector<Clock::time_point> last_heard;  ///< last message of the claimed instance
+  std::vector<bool> rejoining;                ///< re-admitted, not yet back in an episode
   std::vector<std::optional<StatsMessage>> rejoin_stats;  ///< its latest stats while rejoining
-  std::vector<std::optional<std::uint64_t>> rejoin_label; ///< its stats' episode, until it answered
+  std::vector<std::optional<std::uint64_t>>
+      rejoin_label;  ///< its stats' episode, until it answered
   TransportEvents events;
 
   Impl(Participant& p, Expectations e, LinkOptions o, LogSink l)
@@ -247,7 +252,8 @@ struct RobotLink::Impl {
     claim[i].clear();  // whatever that instance still sends is foreign from now on
     std::erase_if(status.accepted, [&](const RobotClaim& c) { return c.instance == instance; });
     say(log, "coordinator: robot " + expect.robot_ids[i] + " FAILED: " + cause);
-    events.failed.push_back({RobotId(static_cast<std::uint32_t>(i)), current_episode, std::move(cause)});
+    events.failed.push_back(
+        {RobotId(static_cast<std::uint32_t>(i)), current_episode, std::move(cause)});
     publish_status();
   }
 
@@ -294,7 +300,8 @@ struct RobotLink::Impl {
       // A restarted robot process: back in the run at the next episode boundary, once its stats
       // (from its checkpoint, or fresh) have arrived.
       rejoining[index] = true;
-      say(log, "coordinator: robot " + p.robot_id + " is back (" + env.sender + "); it rejoins at the next episode");
+      say(log, "coordinator: robot " + p.robot_id + " is back (" + env.sender +
+                   "); it rejoins at the next episode");
     } else {
       say(log, "coordinator: accepted robot " + p.robot_id + " (" + env.sender + ")");
     }
@@ -346,7 +353,8 @@ struct RobotLink::Impl {
       }
       // A repeated stats of the episode already assigned (or, for a robot that just rejoined, of
       // the episode its stats were labelled with): the robot missed its assignment.
-      const bool repeat = claimed && (s->episode == assigned_episode || rejoin_label[robot] == s->episode);
+      const bool repeat =
+          claimed && (s->episode == assigned_episode || rejoin_label[robot] == s->episode);
       if (assignments_out && repeat && last_assignments[robot]) {
         ++counters.resent_assignments;
         bus.publish(run_id, *last_assignments[robot]);
@@ -363,8 +371,9 @@ struct RobotLink::Impl {
   }
 
   /// Waits until `table[episode]` holds an entry of every robot in `waiting`; a robot that stays
-  /// silent for the robot timeout (counted from the start of the wait or its last message, whichever
-  /// is later) is declared failed and no longer waited for. Returns the entries, robot order.
+  /// silent for the robot timeout (counted from the start of the wait or its last message,
+  /// whichever is later) is declared failed and no longer waited for. Returns the entries, robot
+  /// order.
   template <typename T>
   std::vector<T> gather(std::map<std::uint64_t, std::vector<std::optional<T>>>& table,
                         std::uint64_t episode, std::vector<bool> waiting, const char* what) {
@@ -401,10 +410,10 @@ struct RobotLink::Impl {
 
   std::string fmt_silence(const char* what, std::uint64_t episode, Clock::duration silent) const {
     char text[200];
-    std::snprintf(text, sizeof text, "no %s for episode %llu; silent for %.2f s (robot timeout %.2f s)", what,
-                  static_cast<unsigned long long>(episode),
-                  std::chrono::duration<double>(silent).count(),
-                  static_cast<double>(options.robot_timeout.count()) / 1000.0);
+    std::snprintf(
+        text, sizeof text, "no %s for episode %llu; silent for %.2f s (robot timeout %.2f s)", what,
+        static_cast<unsigned long long>(episode), std::chrono::duration<double>(silent).count(),
+        static_cast<double>(options.robot_timeout.count()) / 1000.0);
     return text;
   }
 };
@@ -468,7 +477,8 @@ void RobotLink::begin_run(const RunParameters& run) {
     m.rejoin_stats[i].reset();
     m.rejoin_label[i].reset();
     if (m.failed[i])
-      m.events.failed.push_back({RobotId(static_cast<std::uint32_t>(i)), 0, "failed in an earlier run"});
+      m.events.failed.push_back(
+          {RobotId(static_cast<std::uint32_t>(i)), 0, "failed in an earlier run"});
   }
   m.bus.publish(m.run_id, announced);
   m.status.phase = RunPhase::Running;
@@ -490,18 +500,20 @@ std::vector<fleet::RobotStats> RobotLink::stats(std::uint64_t episode, const std
     auto& row = m.stats[episode];
     if (row.empty()) row.resize(m.claim.size());
     row[i] = std::move(s.stats);
-    const std::string detail = s.episode == 0 ? "back without learned state (restarted without a checkpoint)"
-                                              : "back with what it learned in its first " +
-                                                    std::to_string(s.episode) + " episode(s) of the run";
-    say(m.log, "coordinator: robot " + m.expect.robot_ids[i] + " rejoins at episode " + std::to_string(episode) +
-                   " (" + detail + ")");
+    const std::string detail = s.episode == 0
+                                   ? "back without learned state (restarted without a checkpoint)"
+                                   : "back with what it learned in its first " +
+                                         std::to_string(s.episode) + " episode(s) of the run";
+    say(m.log, "coordinator: robot " + m.expect.robot_ids[i] + " rejoins at episode " +
+                   std::to_string(episode) + " (" + detail + ")");
     m.events.rejoined.push_back({RobotId(static_cast<std::uint32_t>(i)), episode, detail});
   }
   std::vector<bool> waiting(m.claim.size());
   for (std::size_t i = 0; i < waiting.size(); ++i) {
-    const bool back = !m.events.rejoined.empty() &&
-                      std::any_of(m.events.rejoined.begin(), m.events.rejoined.end(),
-                                  [&](const fleet::RestartRecord& r) { return r.robot.index() == i; });
+    const bool back =
+        !m.events.rejoined.empty() &&
+        std::any_of(m.events.rejoined.begin(), m.events.rejoined.end(),
+                    [&](const fleet::RestartRecord& r) { return r.robot.index() == i; });
     waiting[i] = !m.failed[i] && (alive.at(i) || back);
   }
   return m.gather(m.stats, episode, std::move(waiting), "stats");
@@ -522,7 +534,8 @@ std::vector<fleet::EpisodeOutcome> RobotLink::execute(std::uint64_t episode,
   m.assigned_episode = episode;
   m.assignments_out = true;
   for (const AssignmentMessage& a : assignments) m.bus.publish(m.run_id, a);
-  std::vector<fleet::EpisodeOutcome> out = m.gather(m.outcomes, episode, std::move(waiting), "outcome");
+  std::vector<fleet::EpisodeOutcome> out =
+      m.gather(m.outcomes, episode, std::move(waiting), "outcome");
   m.assignments_out = false;
   return out;
 }

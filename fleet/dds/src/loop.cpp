@@ -93,10 +93,12 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
       ReplanRecord replan;
       replan.episode = e;
       replan.failed = gone;
-      for (const alloc::Task& t : decision.problem.tasks) replan.residual_thresholds.push_back(t.threshold.text);
+      for (const alloc::Task& t : decision.problem.tasks)
+        replan.residual_thresholds.push_back(t.threshold.text);
       replan.feasible = replan.executed = true;
-      replan.message = "allocated among the " + std::to_string(stats.size()) + " robot(s) left before episode " +
-                       std::to_string(e) + " (nothing committed yet: the residual thresholds are the P_k), " +
+      replan.message = "allocated among the " + std::to_string(stats.size()) +
+                       " robot(s) left before episode " + std::to_string(e) +
+                       " (nothing committed yet: the residual thresholds are the P_k), " +
                        bound_kind_name(decision.used) + " bounds";
       result.replans.push_back(std::move(replan));
     }
@@ -132,7 +134,8 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
       const std::vector<RobotId> died = take_events(e);
       if (!died.empty() && replanner) {
         for (const EpisodeOutcome& out : outcomes) role_of[out.robot.index()] = out.role;
-        result.replans.push_back(fleet::replan_episode(replanner, e, decision, died, role_of, alive, rec));
+        result.replans.push_back(
+            fleet::replan_episode(replanner, e, decision, died, role_of, alive, rec));
       }
     } else {
       // Remark 3: the allocation was sent and every robot sampled its task; then these robots fail,
@@ -146,7 +149,8 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
         result.failures.push_back({i, e, "scripted by the scenario"});
       }
       if (replanner) {
-        ReplanRecord replan = fleet::replan_episode(replanner, e, decision, scripted, role_of, alive, rec);
+        ReplanRecord replan =
+            fleet::replan_episode(replanner, e, decision, scripted, role_of, alive, rec);
         if (replan.feasible) {
           replan.executed = true;
           std::vector<AssignmentMessage> resample;

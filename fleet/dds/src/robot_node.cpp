@@ -20,11 +20,13 @@ void RobotNode::begin_run(const RunParameters& run) {
 
 void RobotNode::resume_run(const RunParameters& run, const RobotCheckpoint& c) {
   if (c.robot_id != id_ || c.robot_index != index_)
-    throw std::invalid_argument("RobotNode " + id_ + ": the checkpoint is robot " + c.robot_id + "'s");
+    throw std::invalid_argument("RobotNode " + id_ + ": the checkpoint is robot " + c.robot_id +
+                                "'s");
   begin_run(run);
   agent_->restore(c.learned);
   std::istringstream in(c.stream);
-  if (!(in >> stream_)) throw std::invalid_argument("RobotNode " + id_ + ": unreadable random stream state");
+  if (!(in >> stream_))
+    throw std::invalid_argument("RobotNode " + id_ + ": unreadable random stream state");
 }
 
 RobotCheckpoint RobotNode::checkpoint(const std::string& run_id, std::uint64_t episodes_done,

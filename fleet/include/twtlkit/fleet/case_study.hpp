@@ -155,8 +155,8 @@ struct CaseTwoPoint {
 [[nodiscard]] std::string shares_csv(const CaseOneResult& result);
 /// factor,robots,allocation_seconds_mean,allocation_cpu_seconds_mean,median,max,fallbacks,wall
 [[nodiscard]] std::string case_two_csv(const std::vector<CaseTwoPoint>& points);
-/// The failures, restarts, re-plannings, ignored messages and the stop of a Case 1, as text (part of
-/// case_one_summary; empty when nothing happened).
+/// The failures, restarts, re-plannings, ignored messages and the stop of a Case 1, as text (part
+/// of case_one_summary; empty when nothing happened).
 [[nodiscard]] std::string run_events_text(const CaseOneResult& result);
 /// A short human-readable summary of Case 1 (rates vs thresholds, rewards, who does what at the end).
 [[nodiscard]] std::string case_one_summary(const CaseOneResult& result);

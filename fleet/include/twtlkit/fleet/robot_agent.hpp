@@ -91,15 +91,15 @@ struct RobotModel {
 // ---------------------------------------------------------------- the agent
 
 /// Everything a robot has learned, as plain values (checkpoint.hpp writes it): the current cell,
-/// TD(0) values per task and product state, the counts n and n_S per task and MDP state (the initial
-/// product state of a cell), the Q-table entries. The confidence bounds are not part of it: they are
-/// a function of the counts and the options, recomputed on restore.
+/// TD(0) values per task and product state, the counts n and n_S per task and MDP state (the
+/// initial product state of a cell), the Q-table entries. The confidence bounds are not part of it:
+/// they are a function of the counts and the options, recomputed on restore.
 struct LearnedState {
   mdp::MdpState state;
-  std::vector<std::vector<double>> values;        ///< [k][product state]
-  std::vector<std::vector<std::uint64_t>> n;      ///< [k][mdp state]
+  std::vector<std::vector<double>> values;    ///< [k][product state]
+  std::vector<std::vector<std::uint64_t>> n;  ///< [k][mdp state]
   std::vector<std::vector<std::uint64_t>> n_success;
-  std::vector<double> q;                          ///< QTable::entries()
+  std::vector<double> q;  ///< QTable::entries()
   friend bool operator==(const LearnedState&, const LearnedState&) = default;
 };
 

@@ -121,7 +121,7 @@ struct ReplanRecord {
   std::vector<RobotId> failed;
   std::vector<TaskId> affected;                  ///< tasks whose (4) the failures broke
   std::vector<std::string> residual_thresholds;  ///< P'_k (exact decimals) of the free robots
-  bool feasible = false;     ///< the free robots can restore (4) exactly
+  bool feasible = false;                         ///< the free robots can restore (4) exactly
   /// Whether the free robots executed the re-planned rows. False when the failure was noticed only
   /// after every robot had run the episode (a robot process that died during it): the re-plan then
   /// records exactly what the failure cost that episode, and the next episode is allocated among
@@ -152,17 +152,17 @@ struct ReplanReport {
   /// The combined allocation over every row (failed rows on the virtual task, committed rows
   /// unchanged), exactly checked on the full problem; nullopt when infeasible.
   std::optional<Allocation> allocation;
-  std::vector<TaskId> affected;                          ///< tasks whose (4) the failures broke
-  std::vector<alloc::ExactValue> residual_thresholds;    ///< P'_k; empty when none is affected
+  std::vector<TaskId> affected;                        ///< tasks whose (4) the failures broke
+  std::vector<alloc::ExactValue> residual_thresholds;  ///< P'_k; empty when none is affected
   std::string message;
 };
 
 /// Re-planning hook (Remark 3): given the problem of this episode, the rows of failed robots and of
 /// robots committed to a TWTL task, and the current allocation in which every committed row puts
 /// mass 1 on the task that robot sampled, returns the new allocation or why there is none.
-using Replanner = std::function<ReplanReport(const AllocationProblem& problem,
-                                             const alloc::ReplanRequest& request,
-                                             const Allocation& current)>;
+using Replanner =
+    std::function<ReplanReport(const AllocationProblem& problem,
+                               const alloc::ReplanRequest& request, const Allocation& current)>;
 
 /// Remark 3 on one episode's decision, the one place both loops (run_simulation, fleet's run_loop)
 /// call the replanner: rows of `failed` robots drop out, live robots whose role is a TWTL task are

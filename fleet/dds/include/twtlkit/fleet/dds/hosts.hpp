@@ -1,10 +1,12 @@
 #pragma once
 // The two ends of the fleet protocol (protocol.hpp) on DDS:
-//   - run_robot: one robot (a RobotNode) in a robot process — announces itself until the coordinator
+//   - run_robot: one robot (a RobotNode) in a robot process — announces itself until the
+//   coordinator
 //     accepts or refuses it, then answers every run's assignments until the coordinator finishes;
-//     counted out of a run while still alive (it stalled past the robot timeout), it announces itself
-//     again and rejoins with what it learned;
-//   - RobotLink: the coordinator's end — admits the scenario's robots (refusing unknown ids, a second
+//     counted out of a run while still alive (it stalled past the robot timeout), it announces
+//     itself again and rejoins with what it learned;
+//   - RobotLink: the coordinator's end — admits the scenario's robots (refusing unknown ids, a
+//   second
 //     claim of an id, another scenario), then per episode gathers every robot's stats, sends the
 //     assignments and gathers the outcomes.
 // Start-up order does not matter: robots announce repeatedly, run parameters and status are
@@ -63,9 +65,10 @@ struct RobotReport {
   std::uint64_t episodes = 0;
   std::uint64_t retries = 0;      ///< repeated stats/outcomes
   std::uint64_t duplicates = 0;   ///< assignments ignored as already executed / stale
-  std::uint64_t resumed_from = 0; ///< episodes done according to the checkpoint resumed (0: none)
+  std::uint64_t resumed_from = 0;  ///< episodes done according to the checkpoint resumed (0: none)
   bool resumed = false;
-  std::uint64_t readmissions = 0; ///< times it found itself out of the run (still alive) and rejoined
+  std::uint64_t readmissions =
+      0;  ///< times it found itself out of the run (still alive) and rejoined
   RejectionCounts rejected;
 };
 
