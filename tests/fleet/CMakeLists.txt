@@ -30,6 +30,7 @@ twtlkit_test(fleet_dds_tests
     fleet_check_test.cpp
     fleet_bus_test.cpp
     fleet_loop_test.cpp
+    checkpoint_test.cpp
   DEPS twtlkit::fleet_dds twtlkit::mdp
   LABELS fleet)
 target_compile_definitions(fleet_dds_tests PRIVATE TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -59,13 +60,31 @@ add_test(NAME fleet.msg_matches_idl
           ${TWTLKIT_MSGS_IDL} ${PROJECT_SOURCE_DIR}/fleet/msg/twtlkit_msgs/msg)
 set_tests_properties(fleet.msg_matches_idl PROPERTIES LABELS fleet)
 
+# A test of twtlkit processes (coordinator | robot | fleet) on loopback, with the process helpers of
+# cli/launch.cpp.
+function(fleet_process_test name source)
+  twtlkit_test(${name}
+    SOURCES ${source} ${PROJECT_SOURCE_DIR}/cli/launch.cpp
+    DEPS nlohmann_json::nlohmann_json
+    LABELS fleet)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  target_compile_definitions(${name} PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
+  add_dependencies(${name} twtlkit)
+endfunction()
+
 # The fleet as processes: twtlkit coordinator | robot | fleet against twtlkit simulate.
-twtlkit_test(fleet_process_tests
-  SOURCES fleet_process_test.cpp ${PROJECT_SOURCE_DIR}/cli/launch.cpp
-  DEPS nlohmann_json::nlohmann_json
-  LABELS fleet)
-target_include_directories(fleet_process_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-target_compile_definitions(fleet_process_tests PRIVATE TWTLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  TWTLKIT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" TWTLKIT_EXECUTABLE="$<TARGET_FILE:twtlkit>")
-add_dependencies(fleet_process_tests twtlkit)
+fleet_process_test(fleet_process_tests fleet_process_test.cpp)
+
+# The fleet survives faults (issue 11): robot processes killed with SIGKILL mid-run (by their own
+# PIDs), restarted from their checkpoints; a run whose robots left cannot meet the thresholds stops;
+# bad messages injected into a running fleet.
+fleet_process_test(fleet_fault_tests fleet_fault_test.cpp)
+
+# The fault-injection peer the fault tests start beside a running fleet.
+add_executable(twtlkit_fault_injector fault_injector.cpp)
+target_link_libraries(twtlkit_fault_injector PRIVATE twtlkit::fleet_dds)
+target_compile_features(twtlkit_fault_injector PRIVATE cxx_std_20)
+target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_FAULT_INJECTOR="$<TARGET_FILE:twtlkit_fault_injector>")
+add_dependencies(fleet_fault_tests twtlkit_fault_injector)
