@@ -114,6 +114,6 @@ if(TWTLKIT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
-if(TWTLKIT_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
+if(TWTLKIT_BUILD_FUZZERS OR TWTLKIT_BUILD_TESTS)
+  add_subdirectory(fuzz)  # the fuzzers, or (tests) their replay over fuzz/regressions and fuzz/corpus
 endif()

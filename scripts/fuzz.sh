@@ -7,7 +7,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 build_dir=${TWTLKIT_FUZZ_BUILD_DIR:-$root/build-fuzz}
-all="formula trace scenario model instance bound_certificate allocation_certificate"
+all="formula trace scenario model instance bound_certificate allocation_certificate fleet_message"
 fuzzers=${FUZZERS:-$all}
 jobs=${FUZZ_JOBS:-1}
 launcher=()
@@ -31,6 +31,7 @@ run_one() {
     formula) dict=(-dict="$root/fuzz/formula.dict") ;;
     trace) dict=(-dict="$root/fuzz/trace.dict") ;;
     scenario) dict=(-dict="$root/fuzz/yaml.dict") ;;
+    fleet_message) dict=(-dict="$root/fuzz/fleet.dict") ;;
     *) dict=(-dict="$root/fuzz/json.dict") ;;
   esac
   if [ -d "$root/fuzz/regressions/$name" ] && [ -n "$(ls -A "$root/fuzz/regressions/$name")" ]; then

@@ -16,7 +16,7 @@
 
 #include "codec.hpp"
 #include "participant_impl.hpp"
-#include "twtlkit_msgsPubSubTypes.h"
+#include "wire_types.hpp"
 
 namespace twtlkit::fleet::dds {
 
@@ -24,29 +24,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace wire = twtlkit_msgs::msg::dds_;
 
 namespace {
-
-/// Generated type (and its type support) of each topic.
-template <Topic T> struct Wire;
-template <> struct Wire<Topic::RobotPresence> { using Type = wire::RobotPresence_; using Support = wire::RobotPresence_PubSubType; };
-template <> struct Wire<Topic::CoordinatorStatus> { using Type = wire::CoordinatorStatus_; using Support = wire::CoordinatorStatus_PubSubType; };
-template <> struct Wire<Topic::RunParameters> { using Type = wire::RunParameters_; using Support = wire::RunParameters_PubSubType; };
-template <> struct Wire<Topic::RobotStats> { using Type = wire::RobotStats_; using Support = wire::RobotStats_PubSubType; };
-template <> struct Wire<Topic::Assignment> { using Type = wire::Assignment_; using Support = wire::Assignment_PubSubType; };
-template <> struct Wire<Topic::EpisodeOutcome> { using Type = wire::EpisodeOutcome_; using Support = wire::EpisodeOutcome_PubSubType; };
-
-/// Calls f.template operator()<T>() for the runtime topic `topic`.
-template <typename F>
-decltype(auto) with_topic(Topic topic, F&& f) {
-  switch (topic) {
-    case Topic::RobotPresence: return f.template operator()<Topic::RobotPresence>();
-    case Topic::CoordinatorStatus: return f.template operator()<Topic::CoordinatorStatus>();
-    case Topic::RunParameters: return f.template operator()<Topic::RunParameters>();
-    case Topic::RobotStats: return f.template operator()<Topic::RobotStats>();
-    case Topic::Assignment: return f.template operator()<Topic::Assignment>();
-    case Topic::EpisodeOutcome: break;
-  }
-  return f.template operator()<Topic::EpisodeOutcome>();
-}
 
 std::string make_sender() {
   // Unique per process start and endpoint set: host, pid, a random tag, a counter.
