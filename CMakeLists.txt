@@ -115,5 +115,5 @@ if(TWTLKIT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(TWTLKIT_BUILD_FUZZERS OR TWTLKIT_BUILD_TESTS)
-  add_subdirectory(fuzz)  # the fuzzers, or (tests) their replay over fuzz/regressions and fuzz/corpus
+  add_subdirectory(fuzz)  # the fuzzers and (tests) their replay over fuzz/regressions and fuzz/corpus
 endif()

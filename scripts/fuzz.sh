@@ -12,9 +12,13 @@ fuzzers=${FUZZERS:-$all}
 jobs=${FUZZ_JOBS:-1}
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+# A build dir configured before keeps its other options: .ci/run points TWTLKIT_FUZZ_BUILD_DIR at
+# its sanitizer build (fuzzers and tests in one tree), where TWTLKIT_BUILD_TESTS stays ON.
+fresh=()
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then fresh=(-DTWTLKIT_BUILD_TESTS=OFF -DTWTLKIT_BUILD_BENCH=OFF); fi
 cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DTWTLKIT_BUILD_FUZZERS=ON -DTWTLKIT_BUILD_TESTS=OFF \
-  -DTWTLKIT_BUILD_BENCH=OFF -DTWTLKIT_WERROR="$([ "${CI:-}" = true ] && echo ON || echo OFF)" \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DTWTLKIT_BUILD_FUZZERS=ON \
+  -DTWTLKIT_WERROR="$([ "${CI:-}" = true ] && echo ON || echo OFF)" "${fresh[@]}" \
   "${launcher[@]}" >/dev/null
 targets=()
 for f in $fuzzers; do targets+=("${f}_fuzzer"); done

@@ -586,7 +586,7 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
     return report;
   };
   auto parsed = detail::parse_json_exact(text);
-  if (!parsed.ok) return malformed("malformed JSON: " + parsed.error, parsed.line, parsed.column);
+  if (!parsed.ok) return malformed(detail::json_error_message(parsed), parsed.line, parsed.column);
   try {
     const ParsedCertificate c = parse_certificate(parsed.value);
     report.robots = c.n();

@@ -10,6 +10,7 @@
 
 #include "exact.hpp"
 #include "json_exact.hpp"
+#include "twtlkit/logic/counting_iterator.hpp"
 
 namespace twtlkit::alloc {
 namespace detail {
@@ -19,7 +20,9 @@ namespace {
 class ExactDomSax {
  public:
   using json = nlohmann::json;
-  explicit ExactDomSax(json& root) : root_(root) {}
+  /// position: characters the lexer has consumed (a CountingIterator publishes it), to locate
+  /// the errors the SAX callbacks themselves raise (depth, duplicate key).
+  ExactDomSax(json& root, const std::size_t& position) : root_(root), position_(position) {}
 
   bool null() { return put(json(nullptr)); }
   bool boolean(bool b) { return put(json(b)); }
@@ -38,6 +41,7 @@ class ExactDomSax {
   bool key(std::string& k) {
     if (!keys_.back().insert(k).second) {
       duplicate_key_ = k;
+      error_position_ = position_;
       return false;
     }
     key_ = k;
@@ -69,12 +73,15 @@ class ExactDomSax {
   std::size_t error_position_ = 0;
   std::string error_;
   std::string duplicate_key_;
+  bool too_deep_ = false;
 
  private:
   /// Instances and certificates need 3 levels; refuse deep nesting before it costs memory.
   static constexpr std::size_t kMaxDepth = 64;
   bool too_deep() {
     if (stack_.size() < kMaxDepth) return false;
+    too_deep_ = true;
+    error_position_ = position_;
     error_ = "arrays and objects nested deeper than " + std::to_string(kMaxDepth) + " levels";
     return true;
   }
@@ -98,6 +105,7 @@ class ExactDomSax {
   }
 
   json& root_;
+  const std::size_t& position_;
   std::vector<json*> stack_;
   std::vector<std::set<std::string>> keys_;
   std::string key_;
@@ -107,10 +115,13 @@ class ExactDomSax {
 
 JsonParse parse_json_exact(std::string_view text) {
   JsonParse out;
-  ExactDomSax sax(out.value);
+  std::size_t position = 0;
+  ExactDomSax sax(out.value, position);
+  const logic::CountingIterator first{text.data(), text.data(), &position};
+  const logic::CountingIterator last{text.data() + text.size(), text.data(), nullptr};
   bool ok = false;
   try {
-    ok = nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
+    ok = nlohmann::json::sax_parse(first, last, &sax);
   } catch (const std::exception& e) {
     sax.error_ = e.what();
   }
@@ -118,6 +129,9 @@ JsonParse parse_json_exact(std::string_view text) {
   std::size_t pos = sax.error_position_;
   if (!sax.duplicate_key_.empty()) {
     out.error = "duplicate key \"" + sax.duplicate_key_ + "\"";
+  } else if (sax.too_deep_) {
+    out.error = sax.error_;
+    out.too_deep = true;
   } else {
     out.error = sax.error_.empty() ? std::string("malformed JSON") : sax.error_;
     // nlohmann's text repeats the position ("[json.exception.parse_error.101] parse error at line 3,
@@ -392,8 +406,8 @@ InstanceReadResult read_instance(std::string_view text, const std::string& file_
   InstanceReadResult result;
   auto parsed = detail::parse_json_exact(text);
   if (!parsed.ok) {
-    result.diagnostics.push_back(error_at(file_name, "malformed JSON: " + parsed.error, parsed.line, parsed.column,
-                                          logic::line_of(text, parsed.line)));
+    result.diagnostics.push_back(error_at(file_name, detail::json_error_message(parsed), parsed.line,
+                                          parsed.column, logic::line_of(text, parsed.line)));
     return result;
   }
   AllocationProblem p;

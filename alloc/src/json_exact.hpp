@@ -19,10 +19,17 @@ struct JsonParse {
   nlohmann::json value;
   std::string error;
   std::uint32_t line = 0, column = 0;
+  bool too_deep = false;  ///< well-formed so far, but past the nesting limit (not a syntax error)
 };
 
 /// Parses JSON, rejecting duplicate keys; floats keep their text (marked strings).
 [[nodiscard]] JsonParse parse_json_exact(std::string_view text);
+
+/// The diagnostic text of a failed parse: "malformed JSON: …" for a syntax error (the CLI's exit
+/// 2), "JSON too deeply nested: …" past the depth limit (exit 1, as the verify module's reader).
+[[nodiscard]] inline std::string json_error_message(const JsonParse& p) {
+  return (p.too_deep ? "JSON too deeply nested: " : "malformed JSON: ") + p.error;
+}
 
 /// A number (integer literal, float literal, or string with exact decimal / "p/q" text).
 [[nodiscard]] std::optional<ExactValue> exact_number(const nlohmann::json& j, const std::string& where, std::string& error);

@@ -1,6 +1,8 @@
 // JSON reading with exact numbers and source offsets (see json_reader.hpp).
 #include "json_reader.hpp"
 
+#include "twtlkit/logic/counting_iterator.hpp"
+
 #include <iterator>
 #include <vector>
 
@@ -9,30 +11,7 @@ namespace {
 
 using nlohmann::json;
 
-// An input iterator over the text that publishes how far the lexer has read.
-struct CountingIterator {
-  using iterator_category = std::input_iterator_tag;
-  using value_type = char;
-  using difference_type = std::ptrdiff_t;
-  using pointer = const char*;
-  using reference = const char&;
-  const char* p = nullptr;
-  const char* begin = nullptr;
-  std::size_t* position = nullptr;
-  reference operator*() const { return *p; }
-  CountingIterator& operator++() {
-    ++p;
-    if (position) *position = static_cast<std::size_t>(p - begin);
-    return *this;
-  }
-  CountingIterator operator++(int) {
-    CountingIterator old = *this;
-    ++*this;
-    return old;
-  }
-  friend bool operator==(const CountingIterator& a, const CountingIterator& b) { return a.p == b.p; }
-  friend bool operator!=(const CountingIterator& a, const CountingIterator& b) { return a.p != b.p; }
-};
+using logic::CountingIterator;
 
 std::string escape_pointer_token(const std::string& key) {
   std::string out;
