@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Builds the test suite and the libFuzzer harnesses with AddressSanitizer + UndefinedBehaviorSanitizer
+# into build-asan/ (clang++-14, -fno-sanitize-recover=all, TWTLKIT_SANITIZE + TWTLKIT_BUILD_FUZZERS:
+# one tree for both, so the libraries are compiled once) and runs the tests under the sanitizers,
+# LeakSanitizer included (suppressions: scripts/lsan.supp, each entry justified there).
+# .ci/run calls it, then scripts/fuzz.sh on the same tree. SANITIZE_EXCLUDE (a ctest -E regex)
+# overrides the default subset; SANITIZE_BUILD_ONLY=true stops after the build.
+#
+# Left out by default (README, "Continuous integration"): tests whose cost under ASan would not fit
+# the CI budget and that exercise no code the rest of the suite does not run under the sanitizers —
+# see the list below, each with its reason.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build_dir=${TWTLKIT_SANITIZE_BUILD_DIR:-$root/build-asan}
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 \
+  -DTWTLKIT_SANITIZE=ON -DTWTLKIT_BUILD_FUZZERS=ON -DTWTLKIT_BUILD_BENCH=OFF \
+  -DTWTLKIT_WERROR="$([ "${CI:-}" = true ] && echo ON || echo OFF)" "${launcher[@]}" >/dev/null
+cmake --build "$build_dir" -j "$(nproc)"
+[ "${SANITIZE_BUILD_ONLY:-}" = true ] && exit 0
+
+# package_install_consumer: builds an outside project against the installed package with the
+#   system compiler and no sanitizer flags, so its link against the instrumented archives fails by
+#   design; the installed code is the code every other test runs.
+default_exclude='^(package_install_consumer)$'
+exclude=${SANITIZE_EXCLUDE:-$default_exclude}
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export LSAN_OPTIONS=suppressions=$root/scripts/lsan.supp:print_suppressions=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" -E "$exclude"
