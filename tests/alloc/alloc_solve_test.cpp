@@ -295,7 +295,12 @@ TEST(Stochastic, Case2AnswersAreExactlyFeasibleAndWarmStartAgrees) {
 
 TEST(Global, Case2SmallIsSolvedToGap) {
   const auto p = case2_instance(1, 7);
-  const auto g = solve_allocation(p, mode(Mode::Global, 1e-6));
+  // The status is the claim under test, not the speed: the search stops as soon as the gap is
+  // closed (about 1 s here in a Release build), so a generous wall-clock cap only matters on a
+  // slow run — the sanitizer build (scripts/sanitize.sh) on a loaded machine needed over 10 s.
+  SolveOptions global = mode(Mode::Global, 1e-6);
+  global.time_limit = 300;
+  const auto g = solve_allocation(p, global);
   expect_exactly_feasible(p, g);
   EXPECT_EQ(g.status, SolveStatus::Optimal) << g.message;
   const auto s = solve_allocation(p, mode(Mode::Stochastic));
