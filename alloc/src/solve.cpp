@@ -227,6 +227,8 @@ struct Solve {
   [[nodiscard]] double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
   [[nodiscard]] double remaining(double at_least) const { return std::max(at_least, options.time_limit - elapsed()); }
   [[nodiscard]] std::size_t cols() const { return p.num_tasks() + 1; }
+  /// Above starts.max_start_variables the expensive starts and the Ipopt fallback are skipped.
+  [[nodiscard]] bool big() const { return p.num_robots() * cols() > options.starts.max_start_variables; }
 
   AllocationResult finish() {
     if (r.status == SolveStatus::Optimal || r.status == SolveStatus::Feasible) {
@@ -342,8 +344,7 @@ detail::LocalOutcome local_solve(const Solve& s, const std::vector<double>& rhs,
     io.mu_init = mu_init;
     io.deadline = s.t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit));
     auto own = detail::interior_point_solve(s.p, rhs, start, io);
-    const bool big = s.p.num_robots() * s.cols() > o.starts.max_start_variables;
-    if (own.converged || !fallback || own.out_of_time || big) {
+    if (own.converged || !fallback || own.out_of_time || s.big()) {
       own.status = "interior point, " + own.status;
       return own;
     }
@@ -425,7 +426,6 @@ AllocationResult solve_stochastic(Solve& s) {
   const std::size_t vars = p.num_robots() * s.cols();
   const std::vector<double>* warm = o.warm_start && o.warm_start->p.size() == vars ? &o.warm_start->p : nullptr;
   const bool own = o.local_solver == LocalSolver::InteriorPoint;
-  const bool big = vars > o.starts.max_start_variables;
   std::vector<Candidate> candidates;
 
   // The cheap starts. Ipopt: the warm start when given, else the uniform point. The own solver is
@@ -456,7 +456,7 @@ AllocationResult solve_stochastic(Solve& s) {
     });
     if (!candidates.empty()) break;
   }
-  const bool expensive_ok = !big && (warm == nullptr || o.starts.with_warm_start);
+  const bool expensive_ok = !s.big() && (warm == nullptr || o.starts.with_warm_start);
   // A few nodes of the global mode: the root relaxation's bound, and local solves from LP points.
   if (o.starts.relaxation_nodes > 0 && expensive_ok) {
     bool infeasible = false;
