@@ -98,6 +98,7 @@ struct CoordinatorFlags {
   DdsFlags dds;
   double robot_timeout = 30;
   double startup_timeout = 60;
+  double episode_period = 0;
 };
 
 std::chrono::milliseconds millis(double seconds) {
@@ -123,6 +124,11 @@ void register_coordinator(CLI::App& app, Context& context) {
   cmd->add_option("--startup-timeout", cf->startup_timeout,
                   "seconds to wait for every robot of the scenario to announce itself")
       ->check(CLI::Range(0.1, 86400.0))
+      ->capture_default_str();
+  cmd->add_option("--episode-period", cf->episode_period,
+                  "least seconds from one episode's start to the next (0: as fast as the robots "
+                  "answer; a real fleet's episodes take physical time)")
+      ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   cmd->callback([&context, req, flags, cf] {
     context.exit_code = complete_request(*req, *flags);
@@ -153,6 +159,7 @@ void register_coordinator(CLI::App& app, Context& context) {
       lo.scenario_sha256 = sha;
       lo.robot_timeout = millis(cf->robot_timeout);
       lo.startup_timeout = millis(cf->startup_timeout);
+      lo.episode_period = millis(cf->episode_period);
       fleet::dds::RobotLink link(participant,
                                  fleet::Expectations{cf->dds.fleet, setup.robot_names, setup.task_names, {}},
                                  lo, [&log](const std::string& line) { log(line.substr(line.find(':') + 2)); });

@@ -90,7 +90,9 @@ TEST(FleetFaults, KilledRobotIsReplannedAroundThenRestartsFromItsCheckpoint) {
   children.push_back(start(
       "coordinator",
       cat({"coordinator", kSmall, "--episodes", "600", "--iterations", "1", "--bounds", "adaptive",
-           "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25"},
+           "--robot-timeout", "2", "--out", (dir / "out").string(), "--certificates", "every=25",
+           // Paced, so the run outlasts the restart even on a fast machine (≥ 12 s in all).
+           "--episode-period", "0.02"},
           fleet),
       dir / "coordinator.log"));
   start_robots(children, kSmall, state, fleet, dir);
@@ -281,7 +283,8 @@ TEST(FleetFaults, StalledRobotIsCountedOutThenRejoinsByItself) {
   children.push_back(
       start("coordinator",
             cat({"coordinator", kSmall, "--episodes", "1500", "--iterations", "1", "--bounds",
-                 "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
+                 "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string(),
+                 "--episode-period", "0.005"},  // the run outlasts the rejoin (≥ 7.5 s)
                 fleet),
             dir / "coordinator.log"));
   start_robots(children, kSmall, dir / "state", fleet, dir);
@@ -319,7 +322,9 @@ TEST(FleetFaults, SoakRandomKillsAndRestartsLoseNothing) {
   children.push_back(
       start("coordinator",
             cat({"coordinator", kSmall, "--episodes", std::to_string(episodes), "--iterations", "1",
-                 "--bounds", "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string()},
+                 "--bounds", "adaptive", "--robot-timeout", "1", "--out", (dir / "out").string(),
+                 // Paced: the 300 episodes after the last kill (≥ 3 s) outlast its rejoin.
+                 "--episode-period", "0.01"},
                 fleet),
             dir / "coordinator.log"));
   start_robots(children, kSmall, state, fleet, dir);

@@ -206,6 +206,7 @@ struct RobotLink::Impl {
   bool running = false;                       ///< a run is in progress
   std::vector<bool> failed;                   ///< out of the run (died, left)
   std::vector<Clock::time_point> last_heard;  ///< last message of the claimed instance
+  Clock::time_point episode_started{};         ///< for LinkOptions::episode_period
   std::vector<bool> rejoining;                ///< re-admitted, not yet back in an episode
   std::vector<std::optional<StatsMessage>> rejoin_stats;  ///< its latest stats while rejoining
   std::vector<std::optional<std::uint64_t>>
@@ -488,6 +489,11 @@ void RobotLink::begin_run(const RunParameters& run) {
 
 std::vector<fleet::RobotStats> RobotLink::stats(std::uint64_t episode, const std::vector<bool>& alive) {
   Impl& m = *impl_;
+  // Pacing: messages are served meanwhile (robots restarting now rejoin here).
+  const auto not_before = m.episode_started + m.options.episode_period;
+  for (auto now = Clock::now(); now < not_before; now = Clock::now())
+    m.pump(std::min(not_before, now + 50ms));
+  m.episode_started = Clock::now();
   m.current_episode = episode;
   // Rejoining robots whose stats have arrived are back from this episode on.
   for (std::size_t i = 0; i < m.claim.size(); ++i) {

@@ -87,6 +87,9 @@ struct LinkOptions {
   /// that long; keep it well above the retry interval).
   std::chrono::milliseconds robot_timeout{30000};
   std::chrono::milliseconds heartbeat{1000};          ///< status republished while waiting
+  /// Least wall time from one episode's start to the next (0: as fast as the robots answer). A
+  /// real fleet's episodes take physical time; this lets a run on loopback take it too.
+  std::chrono::milliseconds episode_period{0};
   std::chrono::milliseconds linger{3000};            ///< waiting for robots to leave at the end
 };
 
