@@ -7,6 +7,7 @@ twtlkit_test(fleet_tests
     agent_test.cpp
     coordinator_test.cpp
     end_to_end_test.cpp
+    loop_test.cpp
     certificate_test.cpp
     old_certificates_test.cpp
   DEPS twtlkit::fleet twtlkit::mdp nlohmann_json::nlohmann_json)

@@ -1,31 +1,20 @@
-// The loop over a transport gives exactly simulate's numbers: the in-process transport (with and
-// without scripted failures) and the DDS transport (coordinator and robots as threads of this
-// process, each on its own participant, on loopback) against fleet::run_simulation, the loop
-// simulate ran before transports existed (the oracle). Exact equality: same streams, same order.
+// The loop over the DDS transport (coordinator and robots as threads of this process, each on its
+// own participant, on loopback) gives exactly the numbers of the direct loop over RobotAgents (the
+// oracle, direct_loop_oracle.hpp; loop_test.cpp checks the in-process transport against it).
+// Exact equality: same streams, same order.
 #include <gtest/gtest.h>
 
 #include <thread>
 
 #include "twtlkit/fleet/dds/hosts.hpp"
 #include "twtlkit/fleet/loop.hpp"
+#include "direct_loop_oracle.hpp"
 #include "fleet_test_util.hpp"
 
 namespace twtlkit::fleet {
 namespace {
 
 using testing::small_setup;
-
-void expect_same(const fleet::SimulationResult& a, const fleet::SimulationResult& b) {
-  ASSERT_EQ(a.episodes.size(), b.episodes.size());
-  for (std::size_t e = 0; e < a.episodes.size(); ++e) {
-    const fleet::EpisodeRecord &x = a.episodes[e], &y = b.episodes[e];
-    EXPECT_EQ(x.satisfied, y.satisfied) << "episode " << e;
-    EXPECT_EQ(x.assigned, y.assigned) << "episode " << e;
-    EXPECT_EQ(x.reward, y.reward) << "episode " << e;  // bit-identical: same sums in the same order
-    EXPECT_EQ(x.fell_back, y.fell_back) << "episode " << e;
-    EXPECT_EQ(x.replanned, y.replanned) << "episode " << e;
-  }
-}
 
 fleet::SimulationOptions options(fleet::BoundKind bounds, std::uint64_t seed, std::uint64_t iteration) {
   fleet::SimulationOptions so;
@@ -34,31 +23,6 @@ fleet::SimulationOptions options(fleet::BoundKind bounds, std::uint64_t seed, st
   so.seed = seed;
   so.iteration = iteration;
   return so;
-}
-
-TEST(FleetLoop, InProcessTransportIsSimulate) {
-  for (fleet::BoundKind bounds : {fleet::BoundKind::Static, fleet::BoundKind::Adaptive})
-    for (std::uint64_t seed : {1u, 9u}) {
-      const fleet::SimulationOptions so = options(bounds, seed, seed % 3);
-      InProcessTransport transport(small_setup());
-      const fleet::SimulationResult ours = run_loop(small_setup(), so, fleet::stochastic_solver(), transport);
-      const fleet::SimulationResult oracle = fleet::run_simulation(small_setup(), so, fleet::stochastic_solver());
-      expect_same(ours, oracle);
-    }
-}
-
-TEST(FleetLoop, InProcessTransportWithScriptedFailures) {
-  fleet::SimulationSetup setup = small_setup();
-  setup.failures = {{2, 15}};  // g2 fails at episode 15
-  const fleet::SimulationOptions so = options(fleet::BoundKind::Adaptive, 5, 0);
-  InProcessTransport transport(setup);
-  const fleet::SimulationResult ours =
-      run_loop(setup, so, fleet::stochastic_solver(), transport, fleet::stochastic_replanner());
-  const fleet::SimulationResult oracle =
-      fleet::run_simulation(setup, so, fleet::stochastic_solver(), fleet::stochastic_replanner());
-  expect_same(ours, oracle);
-  EXPECT_TRUE(ours.episodes[15].replanned);
-  EXPECT_EQ(ours.episodes[16].assigned[2], fleet::Role::failed());
 }
 
 TEST(FleetLoop, DdsTransportIsSimulate) {
@@ -97,7 +61,7 @@ TEST(FleetLoop, DdsTransportIsSimulate) {
     for (fleet::BoundKind bounds : {fleet::BoundKind::Adaptive, fleet::BoundKind::Static}) {
       const fleet::SimulationOptions so = options(bounds, 3, bounds == fleet::BoundKind::Static ? 1 : 0);
       ours.push_back(run_loop(setup, so, fleet::stochastic_solver(), link));
-      oracle.push_back(fleet::run_simulation(setup, so, fleet::stochastic_solver()));
+      oracle.push_back(testing::direct_loop(setup, so, fleet::stochastic_solver()));
     }
     link.finish(true, "done");
     const dds::LinkCounters c = link.counters();
@@ -105,7 +69,7 @@ TEST(FleetLoop, DdsTransportIsSimulate) {
     EXPECT_EQ(c.rejected.total(), 0u);
   }
   for (auto& t : threads) t.join();
-  for (std::size_t r = 0; r < ours.size(); ++r) expect_same(ours[r], oracle[r]);
+  for (std::size_t r = 0; r < ours.size(); ++r) testing::expect_same_episodes(ours[r], oracle[r]);
   for (const dds::RobotReport& r : reports) {
     EXPECT_EQ(r.exit, dds::RobotExit::Finished) << r.detail;
     EXPECT_EQ(r.runs, 2u);
