@@ -140,7 +140,7 @@ fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
     } else {
       // Remark 3: the allocation was sent and every robot sampled its task; then these robots fail,
       // and the tasks they were committed to are re-planned among the robots that sampled the
-      // virtual task (the same steps as run_simulation).
+      // virtual task.
       const std::vector<Role> sampled = transport.commit(assignments);
       for (std::size_t row = 0; row < decision.robots.size(); ++row)
         role_of[decision.robots[row].index()] = sampled[row];

@@ -67,7 +67,7 @@ OutcomeMessage RobotNode::run(std::uint64_t episode) {
 }
 
 OutcomeMessage RobotNode::execute(const AssignmentMessage& a) {
-  // Line 11 then lines 12–27 on the robot's own stream, as run_simulation does.
+  // Line 11 then lines 12–27 on the robot's own stream.
   commit(a);
   return run(a.episode);
 }

@@ -21,9 +21,10 @@ namespace twtlkit::fleet {
                                            const fleet::SimulationOptions& options,
                                            std::string scenario_sha256 = {});
 
-/// Runs one iteration over `transport`. Throws fleet::CoordinatorError when an allocation is
-/// infeasible with both bounds, std::logic_error when the setup has scripted failures and the
-/// transport cannot commit, and whatever the transport throws (robots missing, …).
+/// Runs one iteration over `transport`. When an allocation is infeasible with both bounds, or no
+/// robot is left, the run stops there: SimulationResult::stopped says why, the episodes so far are
+/// kept. Throws std::logic_error when the setup has scripted failures and the transport cannot
+/// commit, and whatever the transport throws (robots missing, …).
 [[nodiscard]] fleet::SimulationResult run_loop(const fleet::SimulationSetup& setup,
                                                const fleet::SimulationOptions& options,
                                                const fleet::AllocationSolver& solver,

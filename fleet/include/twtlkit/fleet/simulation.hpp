@@ -164,8 +164,8 @@ using Replanner =
     std::function<ReplanReport(const AllocationProblem& problem,
                                const alloc::ReplanRequest& request, const Allocation& current)>;
 
-/// Remark 3 on one episode's decision, the one place both loops (run_simulation, fleet's run_loop)
-/// call the replanner: rows of `failed` robots drop out, live robots whose role is a TWTL task are
+/// Remark 3 on one episode's decision, the one place the loop (run_loop, loop.hpp) calls
+/// the replanner: rows of `failed` robots drop out, live robots whose role is a TWTL task are
 /// committed to it (their row becomes that task), the others are free. When the re-plan holds,
 /// decision.allocation becomes it. Adds the re-planning time to `record` and sets its `replanned`.
 /// O(N·K) plus the replanner.
@@ -185,7 +185,8 @@ using Replanner =
 /// exactly on the full problem; nullopt unless that check holds.
 [[nodiscard]] Replanner stochastic_replanner(alloc::SolveOptions base = {});
 
-/// Runs one iteration. When an allocation is infeasible with both bounds the run stops there:
+/// Runs one iteration in this process: run_loop (loop.hpp) over an InProcessTransport of the
+/// setup's robots. When an allocation is infeasible with both bounds the run stops there:
 /// SimulationResult::stopped says why, the episodes so far are kept.
 [[nodiscard]] SimulationResult run_simulation(const SimulationSetup& setup,
                                               const SimulationOptions& options,
