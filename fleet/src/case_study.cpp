@@ -8,6 +8,7 @@
 #include <ctime>
 #include <exception>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include <fmt/format.h>
@@ -172,7 +173,9 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
     for (std::size_t k = 0; k < k_count; ++k) {
       this_rates[k] = sat[k] / ne;
       rates[k].push_back(this_rates[k]);
-      early[k].push_back(out.early_episodes ? sat_early[k] / static_cast<double>(out.early_episodes) : 0.0);
+      // Over the early episodes this iteration ran (all of them unless it stopped before).
+      const std::uint64_t early_run = std::min<std::uint64_t>(out.early_episodes, res.episodes.size());
+      early[k].push_back(early_run ? sat_early[k] / static_cast<double>(early_run) : 0.0);
     }
     it_rates.push_back(std::move(this_rates));
     it_rewards.push_back(reward / ne);
@@ -183,11 +186,18 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
     if (iterations_at[e] > 0 && iterations_at[e] != options.iterations)
       run.reward_curve[e] *=
           static_cast<double>(options.iterations) / static_cast<double>(iterations_at[e]);
-  for (std::uint64_t w = 0; w < n_windows; ++w) {
-    const std::uint64_t len =
-        std::min(window_length, options.episodes - w * window_length) * options.iterations;
+  // Shares over the (episode, iteration) pairs that ran in each window; windows no iteration
+  // reached are left out (a stopped Case), so are the episodes of the reward curve.
+  std::uint64_t reached = 0;
+  while (reached < options.episodes && iterations_at[reached] > 0) ++reached;
+  run.reward_curve.resize(reached);
+  run.shares.resize(window_length == 0 ? 0 : (reached + window_length - 1) / window_length);
+  for (std::uint64_t w = 0; w < run.shares.size(); ++w) {
+    std::uint64_t pairs = 0;
+    for (std::uint64_t e = w * window_length; e < std::min(reached, (w + 1) * window_length); ++e)
+      pairs += iterations_at[e];
     for (auto& robot : run.shares[w])
-      for (double& x : robot) x /= static_cast<double>(std::max<std::uint64_t>(len, 1));
+      for (double& x : robot) x /= static_cast<double>(std::max<std::uint64_t>(pairs, 1));
   }
   for (std::size_t k = 0; k < k_count; ++k) {
     TaskRate t;
@@ -201,7 +211,8 @@ RunSummary summarize_run(const SimulationSetup& setup, const CaseOneOptions& opt
     run.tasks.push_back(t);
   }
   run.reward_per_episode_mean = mean(it_rewards);
-  const double n_episodes = static_cast<double>(options.iterations * options.episodes);
+  const double n_episodes = static_cast<double>(
+      std::accumulate(iterations_at.begin(), iterations_at.end(), std::uint64_t{0}));
   run.allocation_seconds_mean = n_episodes > 0 ? alloc_sum / n_episodes : 0.0;
   run.allocation_cpu_seconds_mean = n_episodes > 0 ? alloc_cpu_sum / n_episodes : 0.0;
   totals.wall += alloc_sum;
@@ -317,7 +328,8 @@ std::string rewards_csv(const CaseOneResult& result) {
   out += "\n";
   for (std::uint64_t e = 0; e < result.episodes; ++e) {
     out += std::to_string(e);
-    for (const RunSummary& run : result.runs) out += fmt::format(",{:.6f}", run.reward_curve[e]);
+    for (const RunSummary& run : result.runs)  // empty: an episode this run never reached
+      out += e < run.reward_curve.size() ? fmt::format(",{:.6f}", run.reward_curve[e]) : ",";
     out += "\n";
   }
   return out;

@@ -2,12 +2,14 @@
 // InProcessTransport): it gives exactly the numbers of the direct loop over RobotAgents (the
 // oracle, direct_loop_oracle.hpp) — with and without scripted failures (Remark 3), both bound
 // kinds, several seeds and iterations — and certifies the same decisions at the same episodes.
+// Case 1's summary of a stopped run counts the episodes that ran (hand-computed values).
 #include <gtest/gtest.h>
 
 #include <map>
 
 #include "direct_loop_oracle.hpp"
 #include "fleet_test_util.hpp"
+#include "twtlkit/fleet/case_study.hpp"
 #include "twtlkit/fleet/loop.hpp"
 
 namespace twtlkit::fleet {
@@ -91,6 +93,86 @@ TEST(Loop, SimulateIsTheDirectLoopWithScriptedFailures) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace twtlkit::fleet
+
+namespace twtlkit::fleet {
+namespace {
+
+/// A scripted iteration for Case 1's summary: robot 0 on `task` throughout, the others on the
+/// virtual task, task k satisfied per `sat(k, e)`, 1 s of allocation per episode; it stops after
+/// `ran` episodes (when fewer than planned).
+SimulationResult scripted_iteration(std::uint64_t ran, std::uint64_t planned, std::uint32_t task,
+                                    const std::function<bool(std::size_t, std::uint64_t)>& sat) {
+  SimulationResult res;
+  for (std::uint64_t e = 0; e < ran; ++e) {
+    EpisodeRecord rec;
+    rec.satisfied = {static_cast<std::uint8_t>(sat(0, e)), static_cast<std::uint8_t>(sat(1, e))};
+    rec.assigned = {Role::on_task(TaskId(task)), Role::virtual_task(), Role::virtual_task()};
+    rec.allocation_seconds = rec.allocation_cpu_seconds = 1.0;
+    res.episodes.push_back(rec);
+  }
+  if (ran < planned) res.stopped = "episode " + std::to_string(ran) + ": scripted stop";
+  return res;
+}
+
+CaseOneOptions summary_options(std::uint64_t iterations) {
+  CaseOneOptions o;
+  o.episodes = 100;
+  o.iterations = iterations;
+  o.bounds = {BoundKind::Adaptive};
+  o.threads = 1;
+  o.early_episodes = 50;
+  o.share_windows = 4;  // windows of 25 episodes
+  return o;
+}
+
+// Issue 11: a stopped run's shares, early rates and allocation means are over the episodes that
+// ran, not the episodes planned (hand-computed values; they equal the plain ones when all ran).
+TEST(CaseOneSummary, AStoppedIterationCountsOnlyTheEpisodesItRan) {
+  const CaseOneResult r = run_case_one(
+      testing::small_setup(), summary_options(2),
+      [](const SimulationOptions& so, const EpisodeCallback&, const CertificateSink&) {
+        return so.iteration == 0
+                   ? scripted_iteration(100, 100, 0, [](std::size_t k, std::uint64_t e) {
+                       return k == 0 || e % 2 == 0;
+                     })
+                   : scripted_iteration(30, 100, 1, [](std::size_t k, std::uint64_t) { return k == 1; });
+      });
+  ASSERT_EQ(r.runs.size(), 1u);
+  const RunSummary& run = r.runs[0];
+  ASSERT_EQ(run.shares.size(), 4u);
+  // Window 0: 50 (episode, iteration) pairs, robot 0 on task 0 in 25, on task 1 in 25.
+  EXPECT_DOUBLE_EQ(run.shares[0][0][0], 0.5);
+  EXPECT_DOUBLE_EQ(run.shares[0][0][1], 0.5);
+  // Window 1: 25 pairs of iteration 0 and 5 of iteration 1 (episodes 25–29).
+  EXPECT_DOUBLE_EQ(run.shares[1][0][0], 25.0 / 30.0);
+  EXPECT_DOUBLE_EQ(run.shares[1][0][1], 5.0 / 30.0);
+  EXPECT_DOUBLE_EQ(run.shares[1][1][2], 1.0);  // robot 1 on the virtual task throughout
+  EXPECT_DOUBLE_EQ(run.shares[3][0][0], 1.0);
+  // First 50 episodes: iteration 0 satisfies task 1 in 25 of 50, iteration 1 in 30 of its 30.
+  EXPECT_DOUBLE_EQ(run.tasks[1].early_mean, (25.0 / 50.0 + 30.0 / 30.0) / 2.0);
+  EXPECT_DOUBLE_EQ(run.tasks[0].early_mean, (1.0 + 0.0) / 2.0);
+  EXPECT_DOUBLE_EQ(run.allocation_seconds_mean, 1.0);  // 130 s over the 130 episodes run
+  EXPECT_FALSE(r.stopped.empty());
+}
+
+TEST(CaseOneSummary, WindowsAndEpisodesNoIterationReachedAreLeftOut) {
+  const CaseOneResult r = run_case_one(
+      testing::small_setup(), summary_options(1),
+      [](const SimulationOptions&, const EpisodeCallback&, const CertificateSink&) {
+        return scripted_iteration(30, 100, 0, [](std::size_t, std::uint64_t) { return true; });
+      });
+  const RunSummary& run = r.runs.at(0);
+  ASSERT_EQ(run.shares.size(), 2u);  // episodes 0–24 and 25–29
+  EXPECT_DOUBLE_EQ(run.shares[1][0][0], 1.0);
+  EXPECT_EQ(run.reward_curve.size(), 30u);
+  EXPECT_DOUBLE_EQ(run.tasks[0].early_mean, 1.0);  // 30 of the 30 early episodes it ran
+  const std::string rewards = rewards_csv(r);
+  EXPECT_NE(rewards.find("\n29,0.000000\n30,\n"), std::string::npos) << rewards.substr(0, 400);
+  EXPECT_EQ(shares_csv(r).find("adaptive,50,"), std::string::npos);
 }
 
 }  // namespace

@@ -65,8 +65,9 @@ struct RunSummary {
   std::vector<TaskRate> tasks;
   std::vector<double> reward_curve;   ///< per episode: total reward, mean over iterations
   double reward_per_episode_mean = 0.0;
-  /// shares[w][robot][c]: fraction of episodes of window w (over iterations) in which the robot
-  /// had the role of column c (role_column: task k, K = the virtual task, K+1 = failed).
+  /// shares[w][robot][c]: fraction of the (episode, iteration) pairs of window w that ran in which
+  /// the robot had the role of column c (role_column: task k, K = the virtual task, K+1 = failed).
+  /// A stopped Case has only the windows it reached; reward_curve likewise ends where it stopped.
   std::vector<std::vector<std::vector<double>>> shares;
   std::uint64_t window_length = 0;
   double allocation_seconds_mean = 0.0;  ///< per episode, wall (incl. waiting for the Ipopt lock)
