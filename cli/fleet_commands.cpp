@@ -428,6 +428,7 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
                                        "--episodes", std::to_string(req.episodes),
                                        "--iterations", std::to_string(req.iterations),
                                        "--bounds", run.bounds, "--confidence", run.confidence,
+                                       "--adaptive-rule", run.adaptive_rule,
                                        "--solver", run.solver, "--seed", std::to_string(req.seed),
                                        "--format", req.format,
                                        "--robot-timeout", fmt::format("{}", f.robot_timeout),

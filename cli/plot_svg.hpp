@@ -76,6 +76,7 @@ struct SimulateRequest {
   /// The bound kinds to run, in this order (--bounds both: static, then adaptive).
   std::vector<fleet::BoundKind> bounds{fleet::BoundKind::Static, fleet::BoundKind::Adaptive};
   alloc::ConfidenceMethod confidence = alloc::ConfidenceMethod::Wilson;
+  fleet::AdaptiveRule adaptive_rule = fleet::AdaptiveRule::Paper;
   alloc::LocalSolver solver = alloc::LocalSolver::InteriorPoint;  ///< of every allocation
   std::uint64_t seed = 1;
   unsigned threads = 2;
@@ -100,12 +101,14 @@ struct RunFlags {
   std::string certificates;  ///< --certificates every=K
   // As text, turned into the run's enums by complete_request (no strings go into the run).
   std::string bounds = "both";              ///< --bounds adaptive | static | both
-  std::string confidence = "wilson";        ///< --confidence wilson | clopper-pearson
+  std::string confidence = "wilson";        ///< --confidence wilson | clopper-pearson | anytime
+  std::string adaptive_rule = "paper";      ///< --adaptive-rule paper | max
   std::string solver = "interior-point";    ///< --solver interior-point | ipopt
 };
 
 /// Registers SCENARIO and the run flags simulate, coordinator and fleet share (--episodes,
-/// --iterations, --bounds, --confidence, --solver, --seed, --out, --certificates, --format, --force).
+/// --iterations, --bounds, --confidence, --adaptive-rule, --solver, --seed, --out, --certificates,
+/// --format, --force).
 void add_run_options(CLI::App* cmd, SimulateRequest& request, RunFlags& flags);
 
 /// Completes `request` from `flags` (parses --certificates, reads the scenario); prints an error and

@@ -289,6 +289,7 @@ int run_simulate(const SimulateRequest& req, std::ostream& out, std::ostream& er
   alloc::SolveOptions solve_options;
   solve_options.local_solver = req.solver;
   o.agent.confidence.method = req.confidence;
+  o.agent.confidence.rule = req.adaptive_rule;
   o.certificate_every = req.certificates_every;
   std::uint64_t certificates_written = 0;
   std::string certificate_error;
@@ -426,8 +427,15 @@ void add_run_options(CLI::App* cmd, SimulateRequest& req, RunFlags& flags) {
       ->capture_default_str();
   cmd->add_option("--confidence", flags.confidence,
                   "confidence bound of the adaptive bounds: wilson (eq. 9, approximate coverage) | "
-                  "clopper-pearson (exact coverage)")
-      ->check(CLI::IsMember({"wilson", "clopper-pearson"}))
+                  "clopper-pearson (exact coverage at each n) | anytime (Clopper-Pearson with alpha "
+                  "spent over n, alpha_n = alpha*6/(pi^2 n^2): holds for every n at once, beyond "
+                  "the paper)")
+      ->check(CLI::IsMember({"wilson", "clopper-pearson", "anytime"}))
+      ->capture_default_str();
+  cmd->add_option("--adaptive-rule", flags.adaptive_rule,
+                  "adaptive bound once n >= N: paper (the confidence bound, Alg. 2 line 37) | max "
+                  "(max of the static and the confidence bound: both valid, beyond the paper)")
+      ->check(CLI::IsMember({"paper", "max"}))
       ->capture_default_str();
   cmd->add_option("--solver", flags.solver,
                   "local NLP solver of every allocation: interior-point (own, default) | ipopt (serialized: "
@@ -451,7 +459,9 @@ int complete_request(SimulateRequest& req, const RunFlags& flags) {
                : flags.bounds == "static" ? std::vector{BoundKind::Static}
                                           : std::vector{BoundKind::Adaptive};
   req.confidence = flags.confidence == "clopper-pearson" ? alloc::ConfidenceMethod::ClopperPearson
+                   : flags.confidence == "anytime"       ? alloc::ConfidenceMethod::AnytimeClopperPearson
                                                          : alloc::ConfidenceMethod::Wilson;
+  req.adaptive_rule = flags.adaptive_rule == "max" ? fleet::AdaptiveRule::Max : fleet::AdaptiveRule::Paper;
   req.solver = flags.solver == "ipopt" ? alloc::LocalSolver::Ipopt : alloc::LocalSolver::InteriorPoint;
   if (!flags.certificates.empty()) {
     const std::string prefix = "every=";

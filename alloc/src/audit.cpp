@@ -259,9 +259,16 @@ BoundAudit audit_bound(const std::string& content, const std::string& path, cons
 }
 
 bool adaptive_holds(const AdaptiveProvenance& a, const std::string& lower_text) {
-  return a.method == ConfidenceMethod::Wilson
-             ? verify::wilson_lower_at_least_exact(lower_text, a.n, a.n_success, a.z)
-             : verify::clopper_pearson_lower_at_least_exact(lower_text, a.n, a.n_success, a.alpha);
+  switch (a.method) {
+    case ConfidenceMethod::Wilson:
+      return verify::wilson_lower_at_least_exact(lower_text, a.n, a.n_success, a.z);
+    case ConfidenceMethod::ClopperPearson:
+      return verify::clopper_pearson_lower_at_least_exact(lower_text, a.n, a.n_success, a.alpha);
+    case ConfidenceMethod::AnytimeClopperPearson:
+      return verify::anytime_clopper_pearson_lower_at_least_exact(lower_text, a.n, a.n_success,
+                                                                   a.alpha);
+  }
+  return false;
 }
 
 /// The smallest claim of `bound` for (robot, task[, initial]), or nullopt.
@@ -345,7 +352,10 @@ ProvenanceOutcome check_provenance(const ParsedCertificate& c, const verify::Sou
         if (!adaptive_holds(*a, c.lower[e].text))
           report.findings.push_back(
               where + ": lower bound " + c.lower[e].text + " exceeds the " +
-              (a->method == ConfidenceMethod::Wilson ? "Wilson (z = " + a->z : "Clopper-Pearson (alpha = " + a->alpha) +
+              (a->method == ConfidenceMethod::Wilson ? "Wilson (z = " + a->z
+               : a->method == ConfidenceMethod::ClopperPearson
+                   ? "Clopper-Pearson (alpha = " + a->alpha
+                   : "anytime Clopper-Pearson (alpha = " + a->alpha) +
               ") lower bound for n = " + std::to_string(a->n) + ", n_S = " + std::to_string(a->n_success));
       } catch (const std::invalid_argument& ex) {
         report.findings.push_back(where + ": " + ex.what());

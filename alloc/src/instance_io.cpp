@@ -278,12 +278,13 @@ std::optional<Provenance> detail::read_provenance(const json& j, const std::stri
       } else if (key == "method") {
         auto m = detail::plain_string(value, where + ".method", error);
         if (!m) return std::nullopt;
-        if (*m == "wilson") a.method = ConfidenceMethod::Wilson;
-        else if (*m == "clopper-pearson") a.method = ConfidenceMethod::ClopperPearson;
-        else {
-          error = where + ".method: expected \"wilson\" or \"clopper-pearson\"";
+        const std::optional<ConfidenceMethod> method = parse_confidence_method(*m);
+        if (!method) {
+          error = where +
+                  ".method: expected \"wilson\", \"clopper-pearson\" or \"anytime-clopper-pearson\"";
           return std::nullopt;
         }
+        a.method = *method;
         have_m = true;
       } else if (key == "z" || key == "alpha") {
         auto v = detail::exact_number(value, where + "." + key, error);
@@ -299,8 +300,8 @@ std::optional<Provenance> detail::read_provenance(const json& j, const std::stri
       return std::nullopt;
     }
     if ((a.method == ConfidenceMethod::Wilson && a.z.empty()) ||
-        (a.method == ConfidenceMethod::ClopperPearson && a.alpha.empty())) {
-      error = where + ": wilson needs \"z\", clopper-pearson needs \"alpha\"";
+        (a.method != ConfidenceMethod::Wilson && a.alpha.empty())) {
+      error = where + ": wilson needs \"z\", (anytime-)clopper-pearson needs \"alpha\"";
       return std::nullopt;
     }
     return Provenance{a};
@@ -464,13 +465,11 @@ nlohmann::json provenance_json(const Provenance& prov) {
           return o;
         } else if (const auto* a = std::get_if<AdaptiveProvenance>(&prov)) {
           json o = {{"kind", "adaptive"}, {"n", a->n}, {"n_success", a->n_success}};
-          if (a->method == ConfidenceMethod::Wilson) {
-            o["method"] = "wilson";
+          o["method"] = confidence_method_name(a->method);
+          if (a->method == ConfidenceMethod::Wilson)
             o["z"] = number_json(ExactValue{0, a->z});
-          } else {
-            o["method"] = "clopper-pearson";
+          else
             o["alpha"] = number_json(ExactValue{0, a->alpha});
-          }
           return o;
         } else {
           return nullptr;

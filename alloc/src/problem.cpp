@@ -9,6 +9,23 @@
 #include "twtlkit/verify/confidence.hpp"
 
 namespace twtlkit::alloc {
+
+const char* confidence_method_name(ConfidenceMethod method) {
+  switch (method) {
+    case ConfidenceMethod::Wilson: return "wilson";
+    case ConfidenceMethod::ClopperPearson: return "clopper-pearson";
+    case ConfidenceMethod::AnytimeClopperPearson: return "anytime-clopper-pearson";
+  }
+  return "?";
+}
+
+std::optional<ConfidenceMethod> parse_confidence_method(std::string_view name) {
+  for (ConfidenceMethod m : {ConfidenceMethod::Wilson, ConfidenceMethod::ClopperPearson,
+                             ConfidenceMethod::AnytimeClopperPearson})
+    if (name == confidence_method_name(m)) return m;
+  return std::nullopt;
+}
+
 namespace {
 
 std::string fmt_number(const ExactValue& v) { return v.text.empty() ? std::to_string(v.value) : v.text; }
@@ -77,7 +94,8 @@ std::optional<std::string> validate(const AllocationProblem& p) {
       } else {
         const auto al = detail::parse_q(a->alpha);
         if (!al || *al <= 0 || *al >= 1) return where + ".alpha: expected an exact number in (0, 1)";
-        if (a->n > verify::kMaxExactTrials) return where + ".n: too large for the exact Clopper-Pearson check";
+        if (a->n > verify::kMaxExactTrials)
+          return where + ".n: too large for the exact Clopper-Pearson check";
       }
     }
   }

@@ -8,8 +8,8 @@
 
 namespace twtlkit::fleet {
 
-const char* confidence_method_name(ConfidenceMethod method) {
-  return method == ConfidenceMethod::Wilson ? "wilson" : "clopper-pearson";
+const char* adaptive_rule_name(AdaptiveRule rule) {
+  return rule == AdaptiveRule::Paper ? "paper" : "max";
 }
 
 double confidence_lower_bound(std::uint64_t n, std::uint64_t n_success,
@@ -20,6 +20,8 @@ double confidence_lower_bound(std::uint64_t n, std::uint64_t n_success,
       return verify::wilson_lower_sound(n, n_success, options.z);
     case ConfidenceMethod::ClopperPearson:
       return verify::clopper_pearson_lower_sound(n, n_success, options.alpha);
+    case ConfidenceMethod::AnytimeClopperPearson:
+      return verify::anytime_clopper_pearson_lower_sound(n, n_success, options.alpha);
   }
   return 0.0;
 }
@@ -81,6 +83,8 @@ RobotStats RobotAgent::stats() const {
     ts.n_success = n_s_[k][state_.index()];
     ts.confidence_bound = confidence_[k][state_.index()];
     ts.from_data = ts.n >= options_.confidence.switch_after;
+    if (options_.confidence.rule == AdaptiveRule::Max && ts.static_bound > ts.confidence_bound)
+      ts.from_data = false;  // the static bound is the larger valid one: take and cite it
     ts.adaptive_bound = ts.from_data ? ts.confidence_bound : ts.static_bound;  // line 37
     if (!t.static_initial.empty()) ts.static_initial = t.static_initial[state_.index()];
   }

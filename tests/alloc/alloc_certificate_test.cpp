@@ -229,3 +229,68 @@ TEST(Certificate, StaticProvenanceWithoutCertificateIsNotedNotTrusted) {
 }
 
 }  // namespace
+
+namespace {
+
+// P(X ≥ s) for X ~ Binomial(n, b), exactly.
+R binomial_tail(std::uint64_t n, std::uint64_t s, const R& b) {
+  R sum = 0;
+  for (std::uint64_t j = s; j <= n; ++j) {
+    I c = 1;
+    for (std::uint64_t t = 0; t < j; ++t) c = c * (n - t) / (t + 1);
+    R term = R(c);
+    for (std::uint64_t t = 0; t < j; ++t) term *= b;
+    for (std::uint64_t t = j; t < n; ++t) term *= 1 - b;
+    sum += term;
+  }
+  return sum;
+}
+
+// Issue 12 (--confidence anytime): the audit checks an anytime Clopper–Pearson entry at the spent
+// level α_n = α·6/(π²n²), not at α; the oracle checks the bounds with π < 355/113 (conservative).
+TEST(Certificate, AnytimeClopperPearsonProvenanceIsCheckedAtTheSpentLevel) {
+  AllocationProblem p = case2_instance(1, 5);
+  for (Task& t : p.tasks) t.threshold = ExactValue{0.3, "0.3"};  // reachable with these bounds
+  p.provenance.clear();
+  for (std::size_t e = 0; e < p.lower_bound.size(); ++e) {
+    const std::uint64_t n = 20 + e % 15, s = n * 3 / 4;
+    const double b = twtlkit::verify::anytime_clopper_pearson_lower_sound(n, s, 0.01);
+    p.lower_bound[e] = ExactValue{b, twtlkit::verify::exact_decimal(b)};
+    const R pi_up(355, 113);
+    EXPECT_LE(binomial_tail(n, s, rat(p.lower_bound[e].text)) * pi_up * pi_up * R(n * n),
+              R(6) * R(1, 100))
+        << e;
+    AdaptiveProvenance a;
+    a.n = n;
+    a.n_success = s;
+    a.method = ConfidenceMethod::AnytimeClopperPearson;
+    a.alpha = "0.01";
+    p.provenance.push_back(a);
+  }
+  const auto read = read_instance(write_instance(p), "x.json");
+  ASSERT_TRUE(read.problem);
+  const auto& a0 = std::get<AdaptiveProvenance>(read.problem->provenance.at(0));
+  EXPECT_EQ(a0.method, ConfidenceMethod::AnytimeClopperPearson);
+  EXPECT_EQ(a0.alpha, "0.01");
+
+  const auto r = solve_allocation(p, mode(Mode::Stochastic));
+  ASSERT_TRUE(r.status == SolveStatus::Feasible || r.status == SolveStatus::Optimal);
+  J cert = J::parse(write_allocation_certificate(p, r));
+  EXPECT_TRUE(audit_allocation_certificate(cert.dump(), ".").valid);
+  EXPECT_EQ(cert["provenance"][0][0]["method"], "anytime-clopper-pearson");
+  // Raised to the plain Clopper–Pearson bound at α (valid at one n, not for every n): rejected as
+  // anytime, accepted once the provenance says clopper-pearson. (4) still holds either way.
+  const std::uint64_t n = 20, s = 15;
+  const std::string plain =
+      twtlkit::verify::exact_decimal(twtlkit::verify::clopper_pearson_lower_sound(n, s, 0.01));
+  cert["lower_bound"][0][0] = plain;
+  const auto rejected = audit_allocation_certificate(cert.dump(), ".");
+  EXPECT_FALSE(rejected.valid);
+  ASSERT_FALSE(rejected.findings.empty());
+  EXPECT_NE(rejected.findings[0].find("anytime Clopper-Pearson (alpha = 0.01)"), std::string::npos)
+      << rejected.findings[0];
+  cert["provenance"][0][0]["method"] = "clopper-pearson";
+  EXPECT_TRUE(audit_allocation_certificate(cert.dump(), ".").valid);
+}
+
+}  // namespace

@@ -62,6 +62,28 @@ twt(adaptive_audit audit adaptive/certificates/adaptive-it00-ep00250.json)
 expect_rc(adaptive_audit 0)
 expect_match(adaptive_audit out "[1-9][0-9]* adaptive and [1-9][0-9]* static provenances" "\nVALID\n")
 
+# Beyond the paper: --confidence anytime (its entries name the method and audit at the spent
+# level), and --adaptive-rule max (every entry cites the bound the max took, static or data).
+twt(anytime simulate "${case1}" --episodes 251 --iterations 1 --bounds adaptive
+  --confidence anytime --out anytime --certificates every=250)
+expect_rc(anytime 0)
+twt(anytime_audit audit anytime/certificates/adaptive-it00-ep00250.json)
+expect_rc(anytime_audit 0)
+expect_match(anytime_audit out "[1-9][0-9]* adaptive and [1-9][0-9]* static provenances" "\nVALID\n")
+file(READ "${WORK}/anytime/certificates/adaptive-it00-ep00250.json" anytime_cert)
+if(NOT anytime_cert MATCHES "\"method\": *\"anytime-clopper-pearson\"" OR
+   anytime_cert MATCHES "\"method\": *\"(wilson|clopper-pearson)\"")
+  message(FATAL_ERROR "FAILED: an anytime run's certificate does not name its method")
+endif()
+twt(max simulate "${case1}" --episodes 251 --iterations 1 --bounds adaptive --adaptive-rule max
+  --out max --certificates every=250)
+expect_rc(max 0)
+twt(max_audit audit max/certificates/adaptive-it00-ep00250.json)
+expect_rc(max_audit 0)
+expect_match(max_audit out "\nVALID\n")
+twt(bad_rule simulate "${case1}" --adaptive-rule sometimes)
+expect_rc(bad_rule 2)
+
 # The certificates cite static-bounds.json beside them: a copied directory still audits (run from
 # another working directory), and without static-bounds.json the static bounds are unchecked: INVALID.
 file(MAKE_DIRECTORY "${WORK}/elsewhere/sub")

@@ -68,9 +68,63 @@ TEST(SimAgent, InitialStatsAreStaticBoundsAndZeroValues) {
   }
 }
 
+TEST(SimConfidence, AnytimeClopperPearsonIsClopperPearsonAtTheSpentLevel) {
+  ConfidenceOptions any, fixed;
+  any.method = ConfidenceMethod::AnytimeClopperPearson;
+  fixed.method = ConfidenceMethod::ClopperPearson;
+  any.alpha = 0.05;
+  for (std::uint64_t n : {1u, 7u, 40u, 300u}) {
+    // α_n = α·6/(π²n²), computed here from the definition.
+    fixed.alpha = 0.05 * 6.0 / (std::acos(-1.0) * std::acos(-1.0) * static_cast<double>(n * n));
+    const std::uint64_t s = n * 3 / 4;
+    // The sound values: each proven below its exact bound (the anytime one through bounds on π).
+    EXPECT_NEAR(confidence_lower_bound(n, s, any), confidence_lower_bound(n, s, fixed), 1e-7) << n;
+    ConfidenceOptions plain = any;
+    plain.method = ConfidenceMethod::ClopperPearson;
+    if (s > 0) {
+      EXPECT_LT(confidence_lower_bound(n, s, any), confidence_lower_bound(n, s, plain));
+    }
+  }
+}
+
+// --adaptive-rule max: once n ≥ N the adaptive bound is max(static, confidence) and the stats cite
+// the one taken (from_data iff the confidence bound is the larger), before N the static bound.
+TEST(SimAgent, MaxRuleTakesTheLargerValidBoundAndCitesIt) {
+  const SimulationSetup& setup = small_setup();
+  AgentOptions opts;
+  opts.confidence.switch_after = 3;
+  opts.confidence.z = 0.2;  // a loose confidence bound, so that it overtakes the static one
+  opts.confidence.rule = AdaptiveRule::Max;
+  RobotAgent a(RobotId(1), setup.models[1], setup.starts[1], opts);
+  mdp::Rng rng = mdp::make_stream(11, 0, 1);
+  std::size_t took_static = 0, took_data = 0;
+  for (int e = 0; e < 300; ++e) {
+    const RobotStats st = a.stats();
+    for (const TaskStats& t : st.tasks) {
+      if (t.n < 3) {
+        ASSERT_FALSE(t.from_data);
+        ASSERT_EQ(t.adaptive_bound, t.static_bound);
+        continue;
+      }
+      const double conf = confidence_lower_bound(t.n, t.n_success, opts.confidence);
+      ASSERT_EQ(t.adaptive_bound, std::max(conf, t.static_bound));
+      ASSERT_EQ(t.from_data, conf >= t.static_bound);
+      ASSERT_EQ(t.adaptive_bound, t.from_data ? t.confidence_bound : t.static_bound);
+      (t.from_data ? took_data : took_static) += 1;
+    }
+    const Role k = e % 3 == 2 ? Role::virtual_task()
+                              : Role::on_task(TaskId(static_cast<std::uint32_t>(e % 3)));
+    (void)a.run_episode(k, rng);
+  }
+  // Both cases occur on this scenario (few samples: the static bound is larger; many: the data).
+  EXPECT_GT(took_static, 0u);
+  EXPECT_GT(took_data, 0u);
+}
+
 TEST(SimAgent, SwitchAfterNSamplesAndCountsAreConsistent) {
   const SimulationSetup& setup = small_setup();
-  for (ConfidenceMethod method : {ConfidenceMethod::Wilson, ConfidenceMethod::ClopperPearson}) {
+  for (ConfidenceMethod method : {ConfidenceMethod::Wilson, ConfidenceMethod::ClopperPearson,
+                                  ConfidenceMethod::AnytimeClopperPearson}) {
     AgentOptions opts;
     opts.confidence.method = method;
     opts.confidence.switch_after = 3;

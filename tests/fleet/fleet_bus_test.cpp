@@ -157,7 +157,8 @@ TEST(FleetBus, TransientLocalReachesALateJoiner) {
   run.episodes = 5;
   run.seed = 42;
   run.bounds = fleet::BoundKind::Static;
-  run.agent.confidence.method = alloc::ConfidenceMethod::ClopperPearson;
+  run.agent.confidence.method = alloc::ConfidenceMethod::AnytimeClopperPearson;
+  run.agent.confidence.rule = fleet::AdaptiveRule::Max;
   run.task_names = {"phi1", "phi2"};
   run.thresholds = {0.9, 0.5};
   run.robot_ids = {"r1", "r2"};
@@ -181,7 +182,8 @@ TEST(FleetBus, TransientLocalReachesALateJoiner) {
       EXPECT_EQ(r.envelope.run_id, "run-a");
       EXPECT_EQ(p->seed, 42u);
       EXPECT_EQ(p->bounds, fleet::BoundKind::Static);
-      EXPECT_EQ(p->agent.confidence.method, alloc::ConfidenceMethod::ClopperPearson);
+      EXPECT_EQ(p->agent.confidence.method, alloc::ConfidenceMethod::AnytimeClopperPearson);
+      EXPECT_EQ(p->agent.confidence.rule, fleet::AdaptiveRule::Max);
       EXPECT_EQ(p->thresholds, run.thresholds);
     } else if (auto* s = std::get_if<CoordinatorStatus>(&r.message)) {
       have_status = true;

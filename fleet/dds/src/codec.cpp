@@ -129,12 +129,21 @@ void encode(const Envelope& e, const RunParameters& m, wire::RunParameters_& out
   out.episodes(m.episodes);
   out.bounds(bounds_code(m.bounds));
   const fleet::ConfidenceOptions& c = m.agent.confidence;
-  out.confidence_method(c.method == alloc::ConfidenceMethod::Wilson
-                            ? consts::RunParameters_Constants::CONFIDENCE_WILSON
-                            : consts::RunParameters_Constants::CONFIDENCE_CLOPPER_PEARSON);
+  namespace C = consts::RunParameters_Constants;
+  switch (c.method) {
+    case alloc::ConfidenceMethod::Wilson: out.confidence_method(C::CONFIDENCE_WILSON); break;
+    case alloc::ConfidenceMethod::ClopperPearson:
+      out.confidence_method(C::CONFIDENCE_CLOPPER_PEARSON);
+      break;
+    case alloc::ConfidenceMethod::AnytimeClopperPearson:
+      out.confidence_method(C::CONFIDENCE_ANYTIME_CLOPPER_PEARSON);
+      break;
+  }
   out.confidence_z(c.z);
   out.confidence_alpha(c.alpha);
   out.switch_after(c.switch_after);
+  out.adaptive_rule(c.rule == fleet::AdaptiveRule::Paper ? C::ADAPTIVE_RULE_PAPER
+                                                         : C::ADAPTIVE_RULE_MAX);
   out.td_alpha(m.agent.td.alpha);
   out.td_gamma(m.agent.td.gamma);
   out.q_alpha(m.agent.q.alpha);
@@ -158,16 +167,26 @@ Decoded decode(const wire::RunParameters_& in) {
     return malformed(in.envelope(), "run parameters: unknown bounds " + std::to_string(in.bounds()));
   m.bounds = *bounds;
   fleet::ConfidenceOptions& c = m.agent.confidence;
-  if (in.confidence_method() == consts::RunParameters_Constants::CONFIDENCE_WILSON)
+  namespace C = consts::RunParameters_Constants;
+  if (in.confidence_method() == C::CONFIDENCE_WILSON)
     c.method = alloc::ConfidenceMethod::Wilson;
-  else if (in.confidence_method() == consts::RunParameters_Constants::CONFIDENCE_CLOPPER_PEARSON)
+  else if (in.confidence_method() == C::CONFIDENCE_CLOPPER_PEARSON)
     c.method = alloc::ConfidenceMethod::ClopperPearson;
+  else if (in.confidence_method() == C::CONFIDENCE_ANYTIME_CLOPPER_PEARSON)
+    c.method = alloc::ConfidenceMethod::AnytimeClopperPearson;
   else
     return malformed(in.envelope(), "run parameters: unknown confidence method " +
                                         std::to_string(in.confidence_method()));
   c.z = in.confidence_z();
   c.alpha = in.confidence_alpha();
   c.switch_after = in.switch_after();
+  if (in.adaptive_rule() == C::ADAPTIVE_RULE_PAPER)
+    c.rule = fleet::AdaptiveRule::Paper;
+  else if (in.adaptive_rule() == C::ADAPTIVE_RULE_MAX)
+    c.rule = fleet::AdaptiveRule::Max;
+  else
+    return malformed(in.envelope(), "run parameters: unknown adaptive rule " +
+                                        std::to_string(in.adaptive_rule()));
   m.agent.td.alpha = in.td_alpha();
   m.agent.td.gamma = in.td_gamma();
   m.agent.q.alpha = in.q_alpha();

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -48,7 +49,14 @@ struct Task {
 };
 
 /// Where a lower bound L[i][k] comes from (paper §4.2/§4.3: static bound, or adaptive Wilson bound).
-enum class ConfidenceMethod { Wilson, ClopperPearson };
+/// AnytimeClopperPearson (beyond the paper): Clopper–Pearson at level α_n = α·6/(π²n²), a bound
+/// that holds for every n at once with probability ≥ 1 − α (the loop re-reads it every episode).
+enum class ConfidenceMethod { Wilson, ClopperPearson, AnytimeClopperPearson };
+
+/// "wilson", "clopper-pearson", "anytime-clopper-pearson" (instance files, certificates, the CLI).
+[[nodiscard]] const char* confidence_method_name(ConfidenceMethod method);
+/// The method of a confidence_method_name, or nullopt.
+[[nodiscard]] std::optional<ConfidenceMethod> parse_confidence_method(std::string_view name);
 
 struct StaticProvenance {
   std::string certificate;  ///< path of the bound certificate (relative to the instance), may be empty
@@ -63,7 +71,7 @@ struct AdaptiveProvenance {
   std::uint64_t n_success = 0;  ///< of which satisfied the task
   ConfidenceMethod method = ConfidenceMethod::Wilson;
   std::string z;      ///< Wilson: z as exact text (e.g. "2.58")
-  std::string alpha;  ///< Clopper–Pearson: one-sided error level as exact text (e.g. "0.01")
+  std::string alpha;  ///< (anytime) Clopper–Pearson: one-sided error level as exact text ("0.01")
 };
 
 using Provenance = std::variant<std::monostate, StaticProvenance, AdaptiveProvenance>;

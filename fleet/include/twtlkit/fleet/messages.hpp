@@ -67,7 +67,7 @@ struct TaskStats {
   double adaptive_bound = 0.0;    ///< line 37: confidence_bound if n ≥ N, else static_bound
   std::uint64_t n = 0;            ///< episodes that started at p following π^ε_k
   std::uint64_t n_success = 0;    ///< … and satisfied φ_k
-  bool from_data = false;         ///< adaptive_bound is the confidence bound (n ≥ N)
+  bool from_data = false;  ///< adaptive_bound is the confidence bound (n ≥ N; rule max: not below static)
   /// Where static_bound is certified: the initial state of the bound certificate's claim for the
   /// robot's current cell (the run's static-bound table); empty when not recorded.
   std::string static_initial;

@@ -50,14 +50,21 @@ namespace twtlkit::fleet {
 /// The confidence method is alloc's (problem.hpp), so that certificates record the same enum.
 using alloc::ConfidenceMethod;
 
-/// "wilson" / "clopper-pearson".
-[[nodiscard]] const char* confidence_method_name(ConfidenceMethod method);
+/// Alg. 2 line 37's adaptive bound once n ≥ N. Paper: the confidence bound. Max (beyond the paper):
+/// max(static bound, confidence bound) — both are valid lower bounds, so their maximum is one too
+/// (with the confidence bound's guarantee); the robot's stats then cite whichever it took
+/// (from_data), so a certificate's provenance names the source the audit checks the number against.
+enum class AdaptiveRule { Paper, Max };
+
+/// "paper" / "max".
+[[nodiscard]] const char* adaptive_rule_name(AdaptiveRule rule);
 
 struct ConfidenceOptions {
   ConfidenceMethod method = ConfidenceMethod::Wilson;
   double z = 2.58;       ///< Wilson: z of eq. (9) (2.58 ≈ 99 % two-sided, as in the paper)
-  double alpha = 0.01;   ///< Clopper–Pearson: one-sided level 1 − alpha
+  double alpha = 0.01;   ///< (anytime) Clopper–Pearson: one-sided level 1 − alpha
   std::uint64_t switch_after = 30;  ///< N of Alg. 2 line 37: samples before the switch
+  AdaptiveRule rule = AdaptiveRule::Paper;
 };
 
 /// Learning rates of the robot (plain values; the paper's exact parameters are in its extended

@@ -3,6 +3,9 @@ uint8 BOUNDS_STATIC=0
 uint8 BOUNDS_ADAPTIVE=1
 uint8 CONFIDENCE_WILSON=0
 uint8 CONFIDENCE_CLOPPER_PEARSON=1
+uint8 CONFIDENCE_ANYTIME_CLOPPER_PEARSON=2
+uint8 ADAPTIVE_RULE_PAPER=0
+uint8 ADAPTIVE_RULE_MAX=1
 
 twtlkit_msgs/Envelope envelope
 string scenario_name
@@ -16,6 +19,7 @@ uint8 confidence_method
 float64 confidence_z
 float64 confidence_alpha
 uint64 switch_after
+uint8 adaptive_rule
 float64 td_alpha
 float64 td_gamma
 float64 q_alpha
