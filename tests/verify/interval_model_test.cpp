@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "model_json_fast.hpp"
 #include "twtlkit/verify/interval_model.hpp"
 #include "twtlkit/verify/model_json.hpp"
 
@@ -157,4 +158,91 @@ TEST(ModelJson, BadFilesHaveLocatedMessages) {
             "an idtmc transition has no 'action' (use model_type \"imdp\") @1:145");
   EXPECT_EQ(first_error(R"({"model_type": "idtmc", "states": ["a", "a"], "initial": "a", "goal": [], "transitions": []})"),
             "duplicate state 'a' @1:41");
+}
+
+// The single-pass reader (issue 13 §4) must give exactly the general reader's model: same state
+// order, choice order (action ids by first appearance), successors and endpoints. A "comment"
+// with an escape sends a file to the general reader, so each file is read both ways. Names of
+// every length from 1 to 19 bytes cross the 8-byte blocks of the string scanner; bytes next to
+// the special ones ('!' 0x21, '[' 0x5B, ']' 0x5D, '~' 0x7E, DEL 0x7F) must pass through it, and a
+// name with 'é' (non-ASCII) or a tab (a control byte) must fall back to the general reader.
+TEST(ModelJson, SinglePassAndGeneralReaderGiveTheSameModel) {
+  auto read_both = [](const std::string& body) {
+    const std::string fast = "{" + body + "}";
+    const std::string general = "{\"comment\": \"\\u0041\", " + body + "}";
+    ModelReadResult a;
+    a.file = detail::read_model_json_fast(fast);  // the single-pass reader alone
+    auto b = read_model_json(general, "general.json");
+    return std::pair{std::move(a), std::move(b)};
+  };
+  auto same_model = [](const ModelReadResult& a, const ModelReadResult& b) {
+    ASSERT_TRUE(a.file) << (a.diagnostics.empty() ? "" : a.diagnostics[0].message);
+    ASSERT_TRUE(b.file) << (b.diagnostics.empty() ? "" : b.diagnostics[0].message);
+    const IntervalModel& x = a.file->model;
+    const IntervalModel& y = b.file->model;
+    ASSERT_EQ(x.state_names(), y.state_names());
+    EXPECT_EQ(a.file->initial, b.file->initial);
+    EXPECT_EQ(a.file->goal, b.file->goal);
+    ASSERT_EQ(x.num_choices(), y.num_choices());
+    ASSERT_EQ(x.num_transitions(), y.num_transitions());
+    for (std::uint32_t s = 0; s < x.num_states(); ++s)
+      EXPECT_EQ(x.choice_begin(ModelState(s)), y.choice_begin(ModelState(s)));
+    for (std::uint32_t c = 0; c < x.num_choices(); ++c) {
+      EXPECT_EQ(x.action_name(c), y.action_name(c));
+      EXPECT_EQ(x.row_begin(c), y.row_begin(c));
+    }
+    for (std::size_t t = 0; t < x.num_transitions(); ++t) {
+      EXPECT_EQ(x.target(t), y.target(t));
+      EXPECT_EQ(x.lower(t).text, y.lower(t).text);
+      EXPECT_EQ(x.upper(t).text, y.upper(t).text);
+      EXPECT_EQ(x.lower_down()[t], y.lower_down()[t]);
+      EXPECT_EQ(x.upper_up()[t], y.upper_up()[t]);
+    }
+  };
+  // States s_1 … s_19 with names of 1 … 19 bytes; each moves to its two neighbours under the
+  // actions "b", "a" and "stay", listed in an order that is not the action ids' order.
+  const std::string fill = "!x[~]\x7f!y[~]\x7f!z[~]\x7f!";
+  std::vector<std::string> names;
+  for (std::size_t len = 1; len <= 19; ++len) names.push_back(fill.substr(0, len - 1) + std::to_string(len % 10));
+  auto quoted = [](const std::string& s) { return "\"" + s + "\""; };
+  auto body = [&](const std::vector<std::string>& states, bool interleave) {
+    std::string b = "\"model_type\": \"imdp\", \"states\": [";
+    for (std::size_t i = 0; i < states.size(); ++i) b += (i ? ", " : "") + quoted(states[i]);
+    b += "], \"initial\": " + quoted(states[0]) + ", \"goal\": [" + quoted(states.back()) + "], \"transitions\": [";
+    std::vector<std::string> rows;
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const std::string& next = states[(i + 1) % states.size()];
+      const std::string& prev = states[(i + states.size() - 1) % states.size()];
+      const char* first = i % 2 ? "a" : "b";
+      const char* second = i % 2 ? "b" : "a";
+      rows.push_back("{\"from\": " + quoted(states[i]) + ", \"action\": \"" + first + "\", \"to\": " + quoted(next) +
+                     ", \"lower\": \"0.25\", \"upper\": \"0.75\"}, {\"from\": " + quoted(states[i]) +
+                     ", \"action\": \"" + first + "\", \"to\": " + quoted(prev) +
+                     ", \"lower\": 0.25, \"upper\": \"3/4\"}, {\"from\": " + quoted(states[i]) + ", \"action\": \"" +
+                     second + "\", \"to\": " + quoted(next) + ", \"lower\": \"1\", \"upper\": \"1\"}, {\"from\": " +
+                     quoted(states[i]) + ", \"action\": \"stay\", \"to\": " + quoted(states[i]) +
+                     ", \"lower\": \"1e0\", \"upper\": \"1\"}");
+    }
+    if (interleave) std::swap(rows[1], rows[5]);  // states no longer listed in order: a full sort
+    for (std::size_t i = 0; i < rows.size(); ++i) b += (i ? ", " : "") + rows[i];
+    return b + "]";
+  };
+  for (const bool interleave : {false, true}) {
+    const auto [fast, general] = read_both(body(names, interleave));
+    same_model(fast, general);
+  }
+  // Non-ASCII and control bytes in a name: the single-pass reader declines, the result is the same.
+  for (const std::string odd : {"caf\xc3\xa9", "tab\there-long-name"}) {
+    auto states = names;
+    states[3] = odd;
+    const std::string text = "{" + body(states, false) + "}";
+    const auto r = read_model_json(text, "odd.json");
+    if (odd.find('\t') != std::string::npos) {
+      EXPECT_FALSE(r.file);  // a raw tab inside a JSON string is malformed for every reader
+    } else {
+      EXPECT_FALSE(detail::read_model_json_fast(text));  // left to the general reader
+      ASSERT_TRUE(r.file);
+      EXPECT_EQ(r.file->model.state_name(ModelState(3)), odd);
+    }
+  }
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "rational.hpp"
+#include "text_index.hpp"
 
 namespace twtlkit::verify {
 
@@ -113,8 +114,10 @@ class DrnReader {
     }
     return false;
   }
-  std::vector<Token> tokens() const {
-    std::vector<Token> out;
+  /// The tokens of the current line, in a buffer reused from line to line (a vector per line
+  /// was most of reading a large file: one allocation per transition).
+  const std::vector<Token>& tokens() {
+    tokens_.clear();
     std::size_t i = 0;
     while (i < line_.size()) {
       while (i < line_.size() && (line_[i] == ' ' || line_[i] == '\t')) ++i;
@@ -126,9 +129,9 @@ class DrnReader {
       } else {
         while (i < line_.size() && line_[i] != ' ' && line_[i] != '\t') ++i;
       }
-      out.push_back({line_.substr(b, i - b), b});
+      tokens_.push_back({line_.substr(b, i - b), b});
     }
-    return out;
+    return tokens_;
   }
   bool blank() const { return line_.find_first_not_of(" \t") == std::string_view::npos; }
 
@@ -158,9 +161,11 @@ class DrnReader {
     return v;
   }
   std::optional<std::uint32_t> value(const Token& t, std::string_view number) {
+    if (const auto known = values_.find(number)) return known;
     std::string why;
     const auto id = builder_->value_text(number, &why);
     if (!id) error(t.column, "bad probability '" + std::string(number) + "': " + why, "a number, decimal or p/q");
+    else values_.insert(number, *id);
     return id;
   }
 
@@ -179,13 +184,15 @@ class DrnReader {
   std::uint64_t num_states_ = 0;
   std::optional<std::uint64_t> num_choices_;
   std::vector<std::uint32_t> entry_line_;  ///< the line of every add_transition, in order
+  std::vector<Token> tokens_;              ///< tokens() of the current line
+  detail::TextIndex values_;               ///< number text → value id, views into text_
 };
 
 bool DrnReader::read_header() {
   bool have_states = false;
   while (next_line()) {
     if (blank()) continue;
-    const auto t = tokens();
+    const std::vector<Token> t = tokens();  // a copy: section_count() reads the next line
     const std::string_view head = t[0].text;
     if (!builder_) {
       if (head != "@type:") {
@@ -239,6 +246,7 @@ bool DrnReader::read_header() {
 void DrnReader::read_model() {
   IntervalModelBuilder& b = *builder_;
   b.reserve(num_states_, text_.size() / 16);  // a transition line takes at least ~16 bytes
+  entry_line_.reserve(text_.size() / 16);
   for (std::uint64_t s = 0; s < num_states_; ++s) b.add_state(std::to_string(s));
   ModelFile out;
   out.initial = ModelState::invalid();
@@ -252,7 +260,7 @@ void DrnReader::read_model() {
   bool dtmc_action_seen = false;
   while (next_line()) {
     if (blank()) continue;
-    const auto t = tokens();
+    const auto& t = tokens();
     if (t[0].text == "state") {
       const auto id = t.size() > 1 ? count(t[1].text) : std::nullopt;
       if (!id || *id != static_cast<std::uint64_t>(state + 1)) {

@@ -40,6 +40,7 @@ ModelState IntervalModelBuilder::add_state(std::string name) {
 }
 
 std::uint32_t IntervalModelBuilder::action(std::string_view name) {
+  if (const auto it = action_index_.find(name); it != action_index_.end()) return it->second;
   const auto [it, inserted] =
       action_index_.try_emplace(std::string(name), static_cast<std::uint32_t>(actions_.size()));
   if (inserted) actions_.emplace_back(name);
@@ -75,7 +76,7 @@ std::optional<std::uint32_t> IntervalModelBuilder::value_text(std::string_view t
 
 void IntervalModelBuilder::add_transition(ModelState from, std::uint32_t action, ModelState to,
                                           std::uint32_t lo, std::uint32_t hi) {
-  entries_.push_back(Entry{from.value(), action, to.value(), lo, hi, entries_.size()});
+  entries_.push_back(Entry{from.value(), action, to.value(), lo, hi, static_cast<std::uint32_t>(entries_.size())});
 }
 
 void IntervalModelBuilder::reserve(std::size_t states, std::size_t transitions) {
@@ -164,35 +165,26 @@ BuildResult IntervalModelBuilder::build() {
       return result;
     }
   }
-  auto row_less = [](const Entry& a, const Entry& b) {
-    if (a.from != b.from) return a.from < b.from;
-    return a.action < b.action;
-  };
   auto full_less = [](const Entry& a, const Entry& b) {
     if (a.from != b.from) return a.from < b.from;
     if (a.action != b.action) return a.action < b.action;
     if (a.to != b.to) return a.to < b.to;
     return a.order < b.order;
   };
-  // Builders usually add rows contiguously (product models do): then only the tiny rows need
-  // sorting by target.
-  bool rows_contiguous = true;
-  for (std::size_t k = 1; k < entries_.size() && rows_contiguous; ++k)
-    rows_contiguous = !row_less(entries_[k], entries_[k - 1]);
-  if (rows_contiguous) {
-    std::size_t b = 0;
-    while (b < entries_.size()) {
+  // Builders and model files usually list each state's transitions together (product models and
+  // DRN files also in row order, model files in any action order): then only each state's few
+  // entries need sorting. The order is total (entry order breaks ties), so the result is the one
+  // a sort of all entries gives.
+  bool states_contiguous = true;
+  for (std::size_t k = 1; k < entries_.size() && states_contiguous; ++k)
+    states_contiguous = entries_[k - 1].from <= entries_[k].from;
+  if (states_contiguous) {
+    for (std::size_t b = 0; b < entries_.size();) {
       std::size_t e = b + 1;
-      while (e < entries_.size() && !row_less(entries_[b], entries_[e])) ++e;
-      for (std::size_t k = b + 1; k < e; ++k) {  // insertion sort within the row
-        const Entry x = entries_[k];
-        std::size_t j = k;
-        while (j > b && full_less(x, entries_[j - 1])) {
-          entries_[j] = entries_[j - 1];
-          --j;
-        }
-        entries_[j] = x;
-      }
+      while (e < entries_.size() && entries_[e].from == entries_[b].from) ++e;
+      const auto first = entries_.begin() + static_cast<std::ptrdiff_t>(b);
+      const auto last = entries_.begin() + static_cast<std::ptrdiff_t>(e);
+      if (!std::is_sorted(first, last, full_less)) std::sort(first, last, full_less);
       b = e;
     }
   } else {
@@ -283,6 +275,9 @@ BuildResult IntervalModelBuilder::build() {
     m.group_start_.push_back(static_cast<std::uint32_t>(m.choice_action_.size()));
   }
   if (!result.problems.empty()) return result;
+  // The staging entries are done with: give their memory back before the enclosure arrays take
+  // theirs (a lower peak, issue 13 §4).
+  std::vector<Entry>().swap(entries_);
 
   m.action_names_ = std::move(actions_);
   m.values_ = std::move(values_);
@@ -298,7 +293,6 @@ BuildResult IntervalModelBuilder::build() {
     m.upper_down_[k] = std::max(0.0, hi.down);
     m.upper_up_[k] = std::min(1.0, hi.up);
   }
-  entries_.clear();
   values_.clear();
   value_canonical_.clear();
   value_index_.clear();

@@ -4,9 +4,11 @@
 // text, so the only per-transition work is two name lookups and two number lookups.
 #include "model_json_fast.hpp"
 
+#include <cstring>
 #include <string>
-#include <unordered_map>
 #include <vector>
+
+#include "text_index.hpp"
 
 namespace twtlkit::verify::detail {
 namespace {
@@ -46,14 +48,46 @@ class Scanner {
     const std::size_t begin = pos_;
     const char* p = text_.data() + pos_;
     const char* const end = text_.data() + text_.size();
-    // One unsigned comparison rules out control and non-ASCII bytes (c − 0x20 ≥ 0x60).
-    for (; p != end; ++p) {
-      const auto c = static_cast<unsigned char>(*p);
-      if (static_cast<unsigned char>(c - 0x20) >= 0x60 || c == '"' || c == '\\') break;
+    // Eight bytes at a time while they are there: the lowest flagged byte of `special` is the
+    // first '"', '\\', control (< 0x20) or non-ASCII (≥ 0x80) byte (the classic zero-byte test:
+    // a borrow can only flag bytes above a truly flagged one, so the lowest flag is exact).
+    constexpr std::uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+    for (; end - p >= 8; p += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p, 8);
+      const std::uint64_t quote = w ^ (ones * '"'), backslash = w ^ (ones * '\\');
+      const std::uint64_t special = ((quote - ones) & ~quote) | ((backslash - ones) & ~backslash) |
+                                    ((w - ones * 0x20) & ~w) | w;
+      if (const std::uint64_t flags = special & highs; flags != 0) {
+        p += __builtin_ctzll(flags) / 8;  // GCC/Clang builtin, as __int128 elsewhere in verify/
+        break;
+      }
+    }
+    if (end - p < 8) {  // the last few bytes of the text, one at a time
+      for (; p != end; ++p) {
+        const auto c = static_cast<unsigned char>(*p);
+        if (static_cast<unsigned char>(c - 0x20) >= 0x60 || c == '"' || c == '\\') break;
+      }
     }
     pos_ = static_cast<std::size_t>(p - text_.data());
     if (p == end || *p != '"') return std::nullopt;
     return text_.substr(begin, pos_++ - begin);
+  }
+  /// Consumes the object key `"literal"` and its ':' if they are next (after blanks).
+  template <std::size_t N>
+  bool key(const char (&literal)[N]) {
+    skip_blanks();
+    // '"', the N − 1 letters, '"'
+    if (text_.size() - pos_ < N + 1 || text_[pos_] != '"' || text_[pos_ + N] != '"' ||
+        std::memcmp(text_.data() + pos_ + 1, literal, N - 1) != 0)
+      return false;
+    pos_ += N + 1;
+    return take(':');
+  }
+  /// The first character of the key that comes next (after blanks), '\0' at the end.
+  char key_letter() {
+    skip_blanks();
+    return text_.size() - pos_ >= 2 && text_[pos_] == '"' ? text_[pos_ + 1] : '\0';
   }
   /// A JSON number (strict grammar) as its text.
   std::optional<std::string_view> number() {
@@ -129,7 +163,8 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
   Scanner in(text);
   std::optional<IntervalModelBuilder> builder;
   ModelType type = ModelType::Idtmc;
-  std::unordered_map<std::string_view, std::uint32_t> index;
+  TextIndex index;   // state name → state id
+  TextIndex values;  // number text → value id (the builder interns each text once more)
   std::vector<std::string_view> names;
   bool have_states = false, have_goal = false, have_transitions = false, have_comment = false;
   std::optional<std::uint32_t> initial;
@@ -137,15 +172,13 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
 
   auto state = [&](std::optional<std::string_view> name) -> std::optional<std::uint32_t> {
     if (!name) return std::nullopt;
-    const auto it = index.find(*name);
-    if (it == index.end()) return std::nullopt;
-    return it->second;
+    return index.find(*name);
   };
   // A state's transitions are mostly listed together: the last "from" is looked up once.
   std::string_view last_from_name;
   std::optional<std::uint32_t> last_from;
   auto from_state = [&](std::optional<std::string_view> name) -> std::optional<std::uint32_t> {
-    if (name && last_from && *name == last_from_name) return last_from;
+    if (name && last_from && same_text(*name, last_from_name)) return last_from;
     const auto s = state(name);
     if (s) {
       last_from_name = *name;
@@ -156,7 +189,10 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
   auto probability = [&]() -> std::optional<std::uint32_t> {
     const auto t = in.peek('"') ? in.string() : in.number();
     if (!t) return std::nullopt;
-    return builder->value_text(*t);
+    if (const auto known = values.find(*t)) return known;
+    const auto id = builder->value_text(*t);
+    if (id) values.insert(*t, *id);
+    return id;
   };
   std::optional<std::uint32_t> no_action;  // the id of the action "" (an interval DTMC's only one)
   std::string_view last_action_name;
@@ -165,29 +201,32 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
   auto transition = [&]() -> bool {
     if (!in.take('{')) return false;
     std::optional<std::uint32_t> from, to, lo, hi, action;
+    auto once = [](std::optional<std::uint32_t>& slot, std::optional<std::uint32_t> v) {
+      if (slot || !v) return false;
+      slot = v;
+      return true;
+    };
     do {
-      const auto key = in.string();
-      if (!key || !in.take(':')) return false;
-      auto once = [](std::optional<std::uint32_t>& slot, std::optional<std::uint32_t> v) {
-        if (slot || !v) return false;
-        slot = v;
-        return true;
-      };
+      // Dispatch on the key's first letter, then match the whole key in place (five keys per
+      // transition: scanning each as a string and comparing it afterwards cost twice as much).
       bool ok = false;
-      // Dispatch on the first letter, then compare once (five keys per transition).
-      const char first = key->empty() ? '\0' : key->front();
-      if (first == 'f' && *key == "from") ok = once(from, from_state(in.string()));
-      else if (first == 't' && *key == "to") ok = once(to, state(in.string()));
-      else if (first == 'l' && *key == "lower") ok = once(lo, probability());
-      else if (first == 'u' && *key == "upper") ok = once(hi, probability());
-      else if (first == 'a' && *key == "action" && type == ModelType::Imdp) {
-        const auto a = in.string();
-        if (a && (!have_last_action || *a != last_action_name)) {  // consecutive ones mostly share it
-          last_action_name = *a;
-          have_last_action = true;
-          last_action = builder->action(*a);
-        }
-        ok = a && once(action, last_action);
+      switch (in.key_letter()) {
+        case 'f': ok = in.key("from") && once(from, from_state(in.string())); break;
+        case 't': ok = in.key("to") && once(to, state(in.string())); break;
+        case 'l': ok = in.key("lower") && once(lo, probability()); break;
+        case 'u': ok = in.key("upper") && once(hi, probability()); break;
+        case 'a':
+          if (type == ModelType::Imdp && in.key("action")) {
+            const auto a = in.string();
+            if (a && (!have_last_action || !same_text(*a, last_action_name))) {  // consecutive ones mostly share it
+              last_action_name = *a;
+              have_last_action = true;
+              last_action = builder->action(*a);
+            }
+            ok = a && once(action, last_action);
+          }
+          break;
+        default: break;
       }
       if (!ok) return false;
     } while (in.take(','));
@@ -213,7 +252,7 @@ std::optional<ModelFile> read_model_json_fast(std::string_view text) {
       const bool ok = array(in, [&] {
         const auto name = in.string();
         if (!name || name->empty() || names.size() >= 50'000'000) return false;
-        if (!index.emplace(*name, static_cast<std::uint32_t>(names.size())).second) return false;
+        if (!index.insert(*name, static_cast<std::uint32_t>(names.size()))) return false;
         names.push_back(*name);
         return true;
       });

@@ -158,20 +158,20 @@ class IntervalModelBuilder {
   [[nodiscard]] BuildResult build();
 
  private:
-  struct Entry {
+  struct Entry {  // 24 bytes: build() refuses 2^32 entries, so the add order fits 32 bits
     std::uint32_t from, action, to, lo, hi;
-    std::size_t order;
+    std::uint32_t order;
   };
   ModelType type_;
   std::vector<std::string> names_;
-  std::vector<std::string> actions_;
-  std::unordered_map<std::string, std::uint32_t> action_index_;
-  std::vector<ExactNumber> values_;
-  std::vector<char> value_canonical_;
   struct TextHash {
     using is_transparent = void;
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
   };
+  std::vector<std::string> actions_;
+  std::unordered_map<std::string, std::uint32_t, TextHash, std::equal_to<>> action_index_;
+  std::vector<ExactNumber> values_;
+  std::vector<char> value_canonical_;
   std::unordered_map<std::string, std::uint32_t, TextHash, std::equal_to<>> value_index_;
   std::vector<Entry> entries_;
 };
