@@ -151,7 +151,11 @@ int audit_allocation(const std::string& text, const AuditArgs& a, const verify::
   alloc::AllocationAuditOptions options;
   options.sources = search;
   options.expected_thresholds = std::move(expected);
+  Progress progress("audit", "steps");
+  if (progress.enabled())
+    options.progress = [&](std::uint64_t done, std::uint64_t total) { progress.update(done, total); };
   const auto r = alloc::audit_allocation_certificate(text, search.certificate_dir, a.file, options);
+  progress.finish();
   if (r.malformed) {
     std::cerr << logic::render(r.diagnostics);
     return 1;

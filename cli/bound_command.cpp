@@ -55,8 +55,6 @@ struct Row {
   [[nodiscard]] const verify::StaticBound& bound() const { return computed->bound; }
 };
 
-std::string fixed(double x, int digits) { return verify::exact_to_decimal(verify::exact_from_double(x), digits); }
-
 int run_bound(const BoundArgs& a) {
   if (a.format != "json" && a.format != "table") {
     std::cerr << "twtlkit bound: --format must be table or json\n";
@@ -230,7 +228,7 @@ int run_bound(const BoundArgs& a) {
     if (!all_cells) {
       std::cout << std::left << std::setw(10) << "robot" << std::setw(10) << "task" << std::setw(10)
                 << "start" << (want_pi ? "pi-eps                " : "") << (want_ro ? "robust-opt            " : "")
-                << (want_pi && want_ro ? "gain      " : "") << "product(states/trans)  ms\n";
+                << (want_pi && want_ro ? "gain                   " : "") << "product(states/trans)  ms\n";
       for (const Row& row : rows) {
         const auto& b = row.bound().starts[0];
         std::cout << std::left << std::setw(10) << sc.robots[row.robot].id << std::setw(10)
@@ -241,8 +239,12 @@ int run_bound(const BoundArgs& a) {
         if (want_ro)
           std::cout << std::setw(22) << verify::probability_text(b.robust_optimal, verify::Rounding::Down, 15);
         if (want_pi && want_ro) {
-          const double gain = b.robust_optimal - b.pi_eps;
-          std::cout << std::setw(10) << (gain >= 0 ? "+" : "") + fixed(gain, 6);
+          // The exact difference of the two bounds, 15 digits rounded down (a gain of 10⁻¹² is
+          // not shown as 0): how much the robust-optimal policy certifies beyond π^ε.
+          const verify::ExactNumber gain =
+              verify::exact_sub(verify::exact_from_double(b.robust_optimal), verify::exact_from_double(b.pi_eps));
+          const std::string text = verify::probability_text(gain, verify::Rounding::Down, 15);
+          std::cout << std::setw(23) << (text.front() == '-' ? text : "+" + text);
         }
         std::cout << std::setw(23) << (std::to_string(row.product_states) + "/" + std::to_string(row.product_transitions))
                   << std::fixed << std::setprecision(2) << row.ms

@@ -28,6 +28,7 @@
 #include "twtlkit/alloc/certificate.hpp"
 #include "twtlkit/fleet/case_study.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 #include "twtlkit/verify/sha256.hpp"
 
 namespace twtlkit::cli {
@@ -210,18 +211,21 @@ nlohmann::json summary_json(const fleet::CaseOneResult& r) {
 std::string table_text(const fleet::CaseOneResult& r) {
   const fleet::RunSummary* st = find_run(r, fleet::BoundKind::Static);
   const fleet::RunSummary* ad = find_run(r, fleet::BoundKind::Adaptive);
-  std::string out = fmt::format("{:<10} {:>9}  {:>17}  {:>17}\n", "task", "threshold",
+  // Rates with 15 significant digits rounded down (issue 13 §5: 1 − 10⁻¹⁰ is not shown as 1),
+  // thresholds as the scenario gives them (the shortest decimal of the double read from it).
+  std::string out = fmt::format("{:<10} {:>9}  {:>28}  {:>28}\n", "task", "threshold",
                                 "static rate", "adaptive rate");
   for (std::size_t k = 0; k < r.task_names.size(); ++k) {
     auto cell = [&](const fleet::RunSummary* run) {
-      if (!run) return fmt::format("{:>17}", "-");
+      if (!run) return fmt::format("{:>28}", "-");
       const auto& t = run->tasks[k];
-      return fmt::format("{:>8.4f} ± {:<6.4f}", t.rate_mean, t.rate_std);
+      return fmt::format("{:>17} ± {:<8.4f}", verify::probability_text(t.rate_mean, verify::Rounding::Down, 15),
+                         t.rate_std);
     };
-    out += fmt::format("{:<10} {:>9.2f}  {}  {}\n", r.task_names[k],
+    out += fmt::format("{:<10} {:>9}  {}  {}\n", r.task_names[k],
                        (st ? st : ad)->tasks[k].threshold, cell(st), cell(ad));
   }
-  out += fmt::format("{:<10} {:>9}  {:>17}  {:>17}\n", "reward/ep", "",
+  out += fmt::format("{:<10} {:>9}  {:>28}  {:>28}\n", "reward/ep", "",
                      st ? fmt::format("{:.3f}", st->reward_per_episode_mean) : "-",
                      ad ? fmt::format("{:.3f}", ad->reward_per_episode_mean) : "-");
   return out;

@@ -21,6 +21,7 @@
 #include "twtlkit/verify/certificate.hpp"
 #include "twtlkit/verify/confidence.hpp"
 #include "twtlkit/verify/exact_number.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 #include "twtlkit/verify/product_interval.hpp"
 #include "twtlkit/verify/sha256.hpp"
 
@@ -175,7 +176,19 @@ Z range_product(const std::vector<Z>& v, std::size_t lo, std::size_t hi) {
   return range_product(v, lo, mid) * range_product(v, mid, hi);
 }
 
-void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report) {
+/// The audit's progress (AllocationAuditOptions::progress): steps done of a known total.
+struct Steps {
+  const std::function<void(std::uint64_t, std::uint64_t)>& report;
+  std::uint64_t total = 0;
+  std::uint64_t done = 0;
+  void advance(std::uint64_t n = 1) {
+    if (n == 0) return;
+    done += n;
+    if (report) report(done, total);
+  }
+};
+
+void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report, Steps& steps) {
   auto& f = report.findings;
   const std::size_t n = c.n(), k_count = c.k();
   for (std::size_t k = 0; k < k_count; ++k)
@@ -219,8 +232,9 @@ void check_constraints(const ParsedCertificate& c, AllocationAuditReport& report
                 detail::q_text_within(margin, verify::kMaxExactNumberChars).value_or(""), margin >= 0};
     if (!t.holds)
       f.push_back("(4) task " + c.task_names[k] + ": 1 - prod(1 - P*L) is below its threshold " + c.threshold[k].text +
-                  " (margin " + std::to_string(t.margin) + ")");
+                  " (margin " + verify::probability_text(t.margin_lower, verify::Rounding::Down) + ")");
     report.tasks.push_back(t);
+    steps.advance();
   }
   Q objective(0);
   for (std::size_t e = 0; e < c.allocation.size(); ++e) objective += c.allocation[e].value * c.value[e].value;
@@ -334,10 +348,11 @@ void check_static(const ParsedCertificate& c, std::size_t e, const StaticProvena
 }
 
 ProvenanceOutcome check_provenance(const ParsedCertificate& c, const verify::SourceSearch& search,
-                                   AllocationAuditReport& report) {
+                                   AllocationAuditReport& report, Steps& steps) {
   ProvenanceOutcome out;
   if (c.provenance.empty()) out.without = c.lower.size();
   for (std::size_t e = 0; e < c.provenance.size(); ++e) {
+    if (e % 256 == 255) steps.advance(256);
     const std::string where = "provenance" + at(e / c.k(), e % c.k());
     if (const auto* a = std::get_if<AdaptiveProvenance>(&c.provenance[e])) {
       ++report.adaptive_checked;
@@ -613,8 +628,10 @@ AllocationAuditReport audit_allocation_certificate(std::string_view text, const 
     report.robots = c.n();
     verify::SourceSearch search = options.sources;
     if (search.certificate_dir.empty()) search.certificate_dir = base_dir;
-    check_constraints(c, report);
-    const ProvenanceOutcome provenance = check_provenance(c, search, report);
+    Steps steps{options.progress, c.k() + c.provenance.size()};
+    check_constraints(c, report, steps);
+    const ProvenanceOutcome provenance = check_provenance(c, search, report, steps);
+    steps.advance(steps.total - steps.done);
     const bool source_bound = check_sources(c, search, report);
     const std::vector<bool> stated = check_expectations(c, options.expected_thresholds, report);
     list_unbound(c, source_bound, stated, provenance.without, report);

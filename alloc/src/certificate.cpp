@@ -8,6 +8,7 @@
 
 #include "exact.hpp"
 #include "json_exact.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 
 namespace twtlkit::alloc {
 
@@ -50,7 +51,15 @@ std::string write_allocation_certificate(const AllocationProblem& p, const Alloc
     }
     for (std::size_t c = 0; c < k; ++c) {
       lrow.push_back(p.l_exact(i, c).text);
-      if (!p.provenance.empty()) prow.push_back(ordered_json::parse(detail::provenance_json(p.provenance[i * k + c]).dump()));
+      if (!p.provenance.empty()) {
+        // Exact numbers inside provenance (z, alpha) are marked strings (json_exact.hpp); here
+        // they stay strings, as every exact number of the certificate.
+        ordered_json entry = ordered_json::parse(detail::provenance_json(p.provenance[i * k + c]).dump());
+        for (auto& field : entry.items())
+          if (field.value().is_string() && field.value().get_ref<const std::string&>().rfind(detail::kNumberMark, 0) == 0)
+            field.value() = field.value().get<std::string>().substr(1);
+        prow.push_back(std::move(entry));
+      }
     }
     alloc.push_back(arow);
     lb.push_back(lrow);
@@ -63,8 +72,18 @@ std::string write_allocation_certificate(const AllocationProblem& p, const Alloc
   j["value"] = val;
   j["objective"] = detail::q_text(objective);
   j["objective_decimal"] = detail::to_double(objective);
-  j["task_probability"] = r.task_probability;
-  j["task_margin_lower"] = r.task_margin;
+  // Display values, rounded down at full precision (issue 13 §5; verify/probability_text.hpp):
+  // a JSON library's shortest decimal may lie above the double, and the double's few digits of a
+  // probability near 1 would read as 1.
+  auto lower_numbers = [](const std::vector<double>& xs) {
+    ordered_json out = ordered_json::array();
+    for (const double x : xs)
+      out.push_back(std::isfinite(x) ? ordered_json(detail::kNumberMark + verify::probability_text(x, verify::Rounding::Down))
+                                     : ordered_json(nullptr));
+    return out;
+  };
+  j["task_probability"] = lower_numbers(r.task_probability);
+  j["task_margin_lower"] = lower_numbers(r.task_margin);
   ordered_json solver;
   solver["mode"] = to_string(r.mode);
   solver["status"] = to_string(r.status);
@@ -79,19 +98,7 @@ std::string write_allocation_certificate(const AllocationProblem& p, const Alloc
   solver["solve_seconds"] = r.solve_seconds;
   solver["message"] = r.message;
   j["solver"] = solver;
-  // Exact numbers inside provenance are marked strings (json_exact.hpp); keep them as plain strings.
-  std::string text = j.dump(2);
-  const std::string mark = "\"\\u0001";
-  std::string out;
-  out.reserve(text.size() + 1);
-  for (std::size_t i = 0; i < text.size();) {
-    if (text.compare(i, mark.size(), mark) == 0) {
-      out += '"';
-      i += mark.size();
-    } else {
-      out += text[i++];
-    }
-  }
+  std::string out = detail::unmark_numbers(j.dump(2));
   out += '\n';
   return out;
 }

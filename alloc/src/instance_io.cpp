@@ -197,8 +197,9 @@ std::optional<std::uint64_t> count(const nlohmann::json& j, const std::string& w
   return std::nullopt;
 }
 
-std::string exact_json_dump(const nlohmann::json& j, int indent) {
-  const std::string text = j.dump(indent);
+std::string exact_json_dump(const nlohmann::json& j, int indent) { return unmark_numbers(j.dump(indent)); }
+
+std::string unmark_numbers(const std::string& text) {
   // Marked strings "\u0001…" become raw JSON numbers again. Copied into a new string in one pass
   // (replacing in place was quadratic: minutes for a 10,000 × 50 instance).
   const std::string mark = "\"\\u0001";

@@ -43,5 +43,8 @@ struct JsonParse {
 [[nodiscard]] std::optional<Provenance> read_provenance(const nlohmann::json& j, const std::string& where, std::string& error);
 /// dump() that writes marked strings back as raw number literals.
 [[nodiscard]] std::string exact_json_dump(const nlohmann::json& j, int indent);
+/// The same on text already dumped (of an ordered_json, say): every marked string becomes the
+/// number literal it carries.
+[[nodiscard]] std::string unmark_numbers(const std::string& dumped);
 
 }  // namespace twtlkit::alloc::detail

@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "twtlkit/verify/probability_text.hpp"
+
 namespace twtlkit::fleet {
 namespace {
 
@@ -301,13 +303,24 @@ std::vector<CaseTwoPoint> run_case_two(const mdp::Scenario& scenario, const Case
   return points;
 }
 
+namespace {
+
+// A success rate at full precision (issue 13 §5: six decimals printed a rate of 1 − 10⁻⁷ as 1),
+// rounded down like every printed probability (verify/probability_text.hpp); `significant` 17
+// in CSV, 15 in the summary text.
+std::string rate_text(double rate, int significant) {
+  return std::isfinite(rate) ? verify::probability_text(rate, verify::Rounding::Down, significant) : "nan";
+}
+
+}  // namespace
+
 std::string rates_csv(const CaseOneResult& result) {
   std::string out = "task,threshold,bounds,rate_mean,rate_std,early_mean,early_std,min_rate\n";
   for (const RunSummary& run : result.runs)
     for (const TaskRate& t : run.tasks)
-      out += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", t.name, t.threshold,
-                         bound_kind_name(run.bounds), t.rate_mean, t.rate_std, t.early_mean,
-                         t.early_std, t.min_rate);
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", t.name, t.threshold, bound_kind_name(run.bounds),
+                         rate_text(t.rate_mean, 17), t.rate_std, rate_text(t.early_mean, 17), t.early_std,
+                         rate_text(t.min_rate, 17));
   return out;
 }
 
@@ -416,9 +429,9 @@ std::string case_one_summary(const CaseOneResult& result) {
         below = fmt::format("  below P_k by {:.1f} s.e.{}", z,
                             z > 3.0 ? " (SIGNIFICANT)" : " (within sampling noise)");
       }
-      out += fmt::format("  {:<8} P_k={:.2f}  rate {:.4f} ± {:.4f} (min {:.4f}){}  first {}: {:.4f} ± {:.4f}\n",
-                         t.name, t.threshold, t.rate_mean, t.rate_std, t.min_rate, below,
-                         result.early_episodes, t.early_mean, t.early_std);
+      out += fmt::format("  {:<8} P_k={}  rate {} ± {:.4f} (min {}){}  first {}: {} ± {:.4f}\n", t.name,
+                         t.threshold, rate_text(t.rate_mean, 15), t.rate_std, rate_text(t.min_rate, 15), below,
+                         result.early_episodes, rate_text(t.early_mean, 15), t.early_std);
     }
     if (!run.shares.empty()) {
       const auto& first = run.shares.front();

@@ -3,7 +3,7 @@
 # lines of the output and the JSON output's schema. Scratch files go to work-<name> in the build tree.
 set(twtlkit_cli_tests
   cli_usage cli_check cli_monitor cli_dfa cli_verify cli_bound cli_export cli_allocate_audit
-  cli_simulate cli_demo cli_errors cli_interop cli_precision)
+  cli_simulate cli_demo cli_errors cli_interop cli_precision cli_progress)
 foreach(name ${twtlkit_cli_tests})
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND}

@@ -90,3 +90,46 @@ expect_rc(bcert 0)
 twt(baudit audit corridor.cert.json)
 expect_rc(baudit 0)
 expect_match(baudit out "claimed [0-9](\\.[0-9]+)?e-[0-9]+ <= exact min [0-9](\\.[0-9]+)?e-[0-9]+")
+
+# The allocation certificate's display values (task_probability, task_margin_lower) follow the
+# same rule as the JSON output: full precision, rounded down, never above 1e-13 here.
+file(READ "${WORK}/tiny.cert.json" cert_text)
+foreach(key task_probability task_margin_lower)
+  string(REGEX MATCH "\"${key}\": \\[[ \n]*([^] \n,]+)" _ "${cert_text}")
+  set(v "${CMAKE_MATCH_1}")
+  if(NOT v MATCHES "^([0-9])(\\.([0-9]+))?e-1[34]$")
+    fail(ajson "certificate ${key} = ${v} is not in scientific notation below 1e-12")
+  endif()
+  string(LENGTH "${CMAKE_MATCH_3}" n)
+  if(NOT v STREQUAL "1e-13" AND NOT n EQUAL 16)
+    fail(ajson "certificate ${key} = ${v} does not have 17 significant digits")
+  endif()
+endforeach()
+
+# `bound`'s gain column (robust-optimal minus π^ε, exact difference of the two printed doubles)
+# keeps 15 digits too: on a 3 × 4 box with ε_i = 0.9999 both bounds and their gain are tiny
+# (the gain about 1e-12 here), never a run of zeros.
+file(WRITE "${WORK}/box.yaml" "name: box
+grid:
+  - \"A  .  .  .\"
+  - \".  #  .  .\"
+  - \".  .  .  B\"
+regions:
+  A: {code: A}
+  B: {code: B}
+robot_types:
+  slippery: {mobility: ground, epsilon: 0.5, epsilon_estimate: 0.9999}
+robots:
+  - {id: r1, type: slippery, start: A}
+tasks:
+  - {name: reach, formula: \"[H^0 B]^[0,6]\", threshold: 0}
+")
+twt(gain bound box.yaml)
+expect_rc(gain 0)
+if(NOT gain_out MATCHES "\\(0,0\\) +[0-9.e-]+ +[0-9.e-]+ +\\+([0-9])\\.([0-9]+)e-([0-9]+) ")
+  fail(gain "no gain in scientific notation:\n${gain_out}")
+endif()
+string(LENGTH "${CMAKE_MATCH_2}" n)
+if(NOT n EQUAL 14 OR CMAKE_MATCH_3 LESS 10)
+  fail(gain "the gain has ${n}+1 significant digits or is not below 1e-10:\n${gain_out}")
+endif()

@@ -12,7 +12,7 @@ set(certs "certificates/static-bounds.json;certificates/static-it00-ep00000.json
 twt(run simulate "${case1}" --episodes 20 --iterations 1 --out run --certificates every=10)
 expect_rc(run 0)
 expect_match(run out "Case 1: 20 episodes x 1 iterations, 8 robots, 4 tasks"
-  "static lower bounds: reward per episode" "adaptive lower bounds: reward per episode" "phi4 +P_k=0\\.70")
+  "static lower bounds: reward per episode" "adaptive lower bounds: reward per episode" "phi4 +P_k=0\\.7 +rate [0-9][0-9.e-]* ±")
 expect_files("${D}" "${outputs};${certs}")
 file(STRINGS "${D}/rates.csv" rates_header LIMIT_COUNT 1)
 if(NOT rates_header MATCHES "^task,threshold,bounds,rate_mean,rate_std")

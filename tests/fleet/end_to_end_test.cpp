@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <regex>
 
 #include "fleet_test_util.hpp"
 #include "twtlkit/fleet/case_study.hpp"
@@ -147,4 +148,37 @@ TEST(SimEndToEnd, CertificatesEveryKthEpisode) {
 }
 
 }  // namespace
+}  // namespace twtlkit::fleet
+
+// Issue 13 §5: the rates in rates.csv and the summary keep their digits (rounded down), so a rate
+// of 1 − 10⁻¹⁰ is not printed as 1 and one of 10⁻¹³ not as 0; thresholds print as written.
+namespace twtlkit::fleet {
+
+TEST(CaseStudyText, RatesKeepFullPrecision) {
+  CaseOneResult r;
+  r.episodes = 10;
+  r.iterations = 1;
+  r.early_episodes = 5;
+  r.task_names = {"t"};
+  r.robot_names = {"r1"};
+  RunSummary run;
+  TaskRate t;
+  t.name = "t";
+  t.threshold = 0.955;
+  t.rate_mean = 1.0 - 1e-10;
+  t.min_rate = 1.0 - 1e-10;
+  t.early_mean = 1e-13;
+  run.tasks.push_back(t);
+  r.runs.push_back(run);
+  const std::string csv = rates_csv(r);
+  // The double nearest 1 − 10⁻¹⁰ lies just below it: 0.99999999989999999…
+  EXPECT_NE(csv.find(",0.99999999989999999,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find(",1.0"), std::string::npos) << csv;
+  EXPECT_TRUE(std::regex_search(csv, std::regex(",[0-9](\\.[0-9]+)?e-1[34],"))) << csv;
+  const std::string summary = case_one_summary(r);
+  EXPECT_NE(summary.find("P_k=0.955  rate 0.999999999899999 "), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("1.0000"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("0.0000 ±"), std::string::npos) << summary;
+}
+
 }  // namespace twtlkit::fleet

@@ -42,6 +42,7 @@
 // The solver's optimality/gap claims are reported, not verified. Cost: O(N·K) rational
 // operations, reading the sources, plus the referenced bound audits (each once per call).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -108,6 +109,9 @@ struct AllocationAuditOptions {
   /// Where sources are looked up; an empty certificate_dir means the call's base_dir.
   verify::SourceSearch sources;
   std::vector<ExpectedThreshold> expected_thresholds;
+  /// Called as the audit advances (done of total steps: one per task's exact product (4), one
+  /// per lower bound whose provenance is checked), for the CLI's progress line; may be empty.
+  std::function<void(std::uint64_t done, std::uint64_t total)> progress = {};
 };
 
 /// Re-checks an allocation certificate exactly (see above); `base_dir` is the certificate's
