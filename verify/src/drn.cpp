@@ -103,13 +103,15 @@ class DrnReader {
   /// The next line that is not a comment (blank lines included); false at the end.
   bool next_line() {
     while (pos_ < text_.size()) {
-      const std::size_t end = text_.find('\n', pos_);
-      line_ = text_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
+      // A plain loop: lines are ~20 bytes, shorter than what memchr's set-up pays off for.
+      std::size_t end = pos_;
+      while (end < text_.size() && text_[end] != '\n') ++end;
+      line_ = text_.substr(pos_, end - pos_);
       if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-      pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+      pos_ = end == text_.size() ? end : end + 1;
       ++line_number_;
-      const auto first = line_.find_first_not_of(" \t");
-      if (first != std::string_view::npos && line_.substr(first, 2) == "//") continue;  // comment
+      const std::size_t first = indent();
+      if (first + 1 < line_.size() && line_[first] == '/' && line_[first + 1] == '/') continue;  // comment
       return true;
     }
     return false;
@@ -133,7 +135,13 @@ class DrnReader {
     }
     return tokens_;
   }
-  bool blank() const { return line_.find_first_not_of(" \t") == std::string_view::npos; }
+  /// The number of blanks (spaces, tabs) that open the current line.
+  [[nodiscard]] std::size_t indent() const {
+    std::size_t i = 0;
+    while (i < line_.size() && (line_[i] == ' ' || line_[i] == '\t')) ++i;
+    return i;
+  }
+  bool blank() const { return indent() == line_.size(); }
 
   void error(std::size_t column, std::string message, std::string expected = {}) {
     logic::Diagnostic d;
