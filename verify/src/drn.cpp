@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "rational.hpp"
+#include "text_index.hpp"
 
 namespace twtlkit::verify {
 
@@ -102,19 +103,23 @@ class DrnReader {
   /// The next line that is not a comment (blank lines included); false at the end.
   bool next_line() {
     while (pos_ < text_.size()) {
-      const std::size_t end = text_.find('\n', pos_);
-      line_ = text_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
+      // A plain loop: lines are ~20 bytes, shorter than what memchr's set-up pays off for.
+      std::size_t end = pos_;
+      while (end < text_.size() && text_[end] != '\n') ++end;
+      line_ = text_.substr(pos_, end - pos_);
       if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-      pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+      pos_ = end == text_.size() ? end : end + 1;
       ++line_number_;
-      const auto first = line_.find_first_not_of(" \t");
-      if (first != std::string_view::npos && line_.substr(first, 2) == "//") continue;  // comment
+      const std::size_t first = indent();
+      if (first + 1 < line_.size() && line_[first] == '/' && line_[first + 1] == '/') continue;  // comment
       return true;
     }
     return false;
   }
-  std::vector<Token> tokens() const {
-    std::vector<Token> out;
+  /// The tokens of the current line, in a buffer reused from line to line (a vector per line
+  /// was most of reading a large file: one allocation per transition).
+  const std::vector<Token>& tokens() {
+    tokens_.clear();
     std::size_t i = 0;
     while (i < line_.size()) {
       while (i < line_.size() && (line_[i] == ' ' || line_[i] == '\t')) ++i;
@@ -126,11 +131,17 @@ class DrnReader {
       } else {
         while (i < line_.size() && line_[i] != ' ' && line_[i] != '\t') ++i;
       }
-      out.push_back({line_.substr(b, i - b), b});
+      tokens_.push_back({line_.substr(b, i - b), b});
     }
-    return out;
+    return tokens_;
   }
-  bool blank() const { return line_.find_first_not_of(" \t") == std::string_view::npos; }
+  /// The number of blanks (spaces, tabs) that open the current line.
+  [[nodiscard]] std::size_t indent() const {
+    std::size_t i = 0;
+    while (i < line_.size() && (line_[i] == ' ' || line_[i] == '\t')) ++i;
+    return i;
+  }
+  bool blank() const { return indent() == line_.size(); }
 
   void error(std::size_t column, std::string message, std::string expected = {}) {
     logic::Diagnostic d;
@@ -158,9 +169,11 @@ class DrnReader {
     return v;
   }
   std::optional<std::uint32_t> value(const Token& t, std::string_view number) {
+    if (const auto known = values_.find(number)) return known;
     std::string why;
     const auto id = builder_->value_text(number, &why);
     if (!id) error(t.column, "bad probability '" + std::string(number) + "': " + why, "a number, decimal or p/q");
+    else values_.insert(number, *id);
     return id;
   }
 
@@ -179,13 +192,15 @@ class DrnReader {
   std::uint64_t num_states_ = 0;
   std::optional<std::uint64_t> num_choices_;
   std::vector<std::uint32_t> entry_line_;  ///< the line of every add_transition, in order
+  std::vector<Token> tokens_;              ///< tokens() of the current line
+  detail::TextIndex values_;               ///< number text → value id, views into text_
 };
 
 bool DrnReader::read_header() {
   bool have_states = false;
   while (next_line()) {
     if (blank()) continue;
-    const auto t = tokens();
+    const std::vector<Token> t = tokens();  // a copy: section_count() reads the next line
     const std::string_view head = t[0].text;
     if (!builder_) {
       if (head != "@type:") {
@@ -239,6 +254,7 @@ bool DrnReader::read_header() {
 void DrnReader::read_model() {
   IntervalModelBuilder& b = *builder_;
   b.reserve(num_states_, text_.size() / 16);  // a transition line takes at least ~16 bytes
+  entry_line_.reserve(text_.size() / 16);
   for (std::uint64_t s = 0; s < num_states_; ++s) b.add_state(std::to_string(s));
   ModelFile out;
   out.initial = ModelState::invalid();
@@ -252,7 +268,7 @@ void DrnReader::read_model() {
   bool dtmc_action_seen = false;
   while (next_line()) {
     if (blank()) continue;
-    const auto t = tokens();
+    const auto& t = tokens();
     if (t[0].text == "state") {
       const auto id = t.size() > 1 ? count(t[1].text) : std::nullopt;
       if (!id || *id != static_cast<std::uint64_t>(state + 1)) {
