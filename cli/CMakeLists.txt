@@ -8,7 +8,7 @@ add_executable(twtlkit
   simulate_command.cpp demo_command.cpp plot_svg.cpp
   verify_command.cpp bound_command.cpp audit_command.cpp export_command.cpp
   allocate_command.cpp
-  fleet_commands.cpp launch.cpp
+  fleet_commands.cpp launch.cpp fleet_keys_command.cpp
 )
 target_include_directories(twtlkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twtlkit PRIVATE

@@ -25,5 +25,7 @@ void register_export(CLI::App& app, Context& context);    // export_command.cpp
 void register_allocate(CLI::App& app, Context& context);  // allocate_command.cpp
 /// coordinator, robot, fleet: the loop as processes on DDS (fleet_commands.cpp).
 void register_fleet_commands(CLI::App& app, Context& context);
+/// fleet-keys: the DDS Security files of a fleet (fleet_keys_command.cpp).
+void register_fleet_keys(CLI::App& app, Context& context);
 
 }  // namespace twtlkit::cli

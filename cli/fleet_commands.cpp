@@ -7,11 +7,15 @@
 //                                    launch file), supervises them with a watchdog, collects exit
 //                                    codes; robot logs go to OUT/logs/.
 // DDS traffic stays on 127.0.0.1 unless --peers or --dds-profile says otherwise (fleet/dds bus.hpp).
+// --security DIR (files of `twtlkit fleet-keys`) turns on DDS Security; without it the fleet is open
+// and says so once. A process hosting several robots is one participant with the identity of its
+// first hosted robot (scenario order): DDS permissions are per topic, the same for every robot.
 // Exit: 0 ok; 1 bad scenario, infeasible allocation, robots missing or refused, a child failed;
-// 2 bad usage.
+// 2 bad usage, unusable --security files.
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -24,6 +28,7 @@
 #include "plot_svg.hpp"
 #include "twtlkit/fleet/checkpoint.hpp"
 #include "twtlkit/fleet/dds/hosts.hpp"
+#include "twtlkit/fleet/dds/security.hpp"
 #include "twtlkit/fleet/loop.hpp"
 #include "twtlkit/mdp/scenario_yaml.hpp"
 #include "twtlkit/verify/sha256.hpp"
@@ -40,6 +45,7 @@ struct DdsFlags {
   std::uint32_t domain = 0;
   std::string peers;        ///< comma-separated IPv4 addresses: opt-in to leave the machine
   std::string profile;      ///< Fast DDS XML profiles file: opt-in, replaces the loopback profile
+  std::string security;     ///< key directory of `twtlkit fleet-keys`: DDS Security on
 };
 
 void add_dds_options(CLI::App* cmd, DdsFlags& f, bool fleet_default_is_unique) {
@@ -57,11 +63,36 @@ void add_dds_options(CLI::App* cmd, DdsFlags& f, bool fleet_default_is_unique) {
   cmd->add_option("--dds-profile", f.profile,
                   "Fast DDS XML profiles file; its participant profile 'twtlkit_participant' replaces "
                   "the built-in loopback-only profile");
+  cmd->add_option("--security", f.security,
+                  "DDS Security with the files of DIR (written by `twtlkit fleet-keys`): authenticated, "
+                  "access-controlled, encrypted (default: an open fleet)");
+}
+
+/// Whether `member`'s files in --security DIR are usable now; prints the problem (naming the file)
+/// or, without --security, that the fleet is open. False: exit 2.
+bool check_security(const DdsFlags& f, const fleet::dds::FleetMember& member, const std::string& who) {
+  if (f.security.empty()) return true;
+  const std::string problem = fleet::dds::security_problem(fleet::dds::security_files(f.security, member), f.fleet,
+                                                           f.domain, std::time(nullptr));
+  if (problem.empty()) return true;
+  std::cerr << "error: --security: " << who << ": " << problem << "\n";
+  return false;
+}
+
+/// The once-at-start line of a fleet process about DDS Security.
+void say_security(const DdsFlags& f, const std::string& prefix) {
+  if (f.security.empty())
+    std::cerr << prefix
+              << "DDS Security is off: an open fleet (any participant on the domain may read and publish its "
+                 "topics); --security DIR turns it on\n";
+  else
+    std::cerr << prefix << "DDS Security on with the files of " << f.security << "\n";
 }
 
 /// The participant options of the flags; an error message when they are wrong.
 std::optional<fleet::dds::ParticipantOptions> participant_options(const DdsFlags& f, const std::string& name,
-                                                                  std::size_t participants, std::string& error) {
+                                                                  std::size_t participants, std::string& error,
+                                                                  const fleet::dds::FleetMember& member = {}) {
   if (std::string problem = fleet::dds::fleet_name_problem(f.fleet); !problem.empty()) {
     error = "--fleet: " + problem;
     return std::nullopt;
@@ -74,6 +105,8 @@ std::optional<fleet::dds::ParticipantOptions> participant_options(const DdsFlags
   std::stringstream list(f.peers);
   for (std::string peer; std::getline(list, peer, ',');)
     if (!peer.empty()) o.peers.push_back(peer);
+  if (!f.security.empty())
+    o.security = fleet::dds::ParticipantOptions::Security{fleet::dds::security_files(f.security, member), f.fleet};
   return o;
 }
 
@@ -134,12 +167,18 @@ void register_coordinator(CLI::App& app, Context& context) {
     context.exit_code = complete_request(*req, *flags);
     if (context.exit_code != 0) return;
     std::string error;
-    const auto po = participant_options(cf->dds, "twtlkit coordinator", 64, error);
+    const fleet::dds::FleetMember member{true, {}};
+    const auto po = participant_options(cf->dds, "twtlkit coordinator", 64, error, member);
     if (!po) {
       std::cerr << "error: " << error << "\n";
       context.exit_code = 2;
       return;
     }
+    if (!check_security(cf->dds, member, "the coordinator")) {
+      context.exit_code = 2;
+      return;
+    }
+    say_security(cf->dds, "twtlkit coordinator: ");
     const std::string sha = verify::sha256_hex(req->scenario_text);
     req->threads = 1;  // one run at a time: the robots are processes
     req->progress_label = "coordinator";
@@ -247,11 +286,14 @@ int run_robots(const RobotFlags& f) {
     hosted.push_back(index);
   }
   std::sort(hosted.begin(), hosted.end());
-  const auto po = participant_options(f.dds, "twtlkit robot " + joined(f.ids, " "), 64, error);
+  const fleet::dds::FleetMember member{false, all[hosted.front()]};
+  const auto po = participant_options(f.dds, "twtlkit robot " + joined(f.ids, " "), 64, error, member);
   if (!po) {
     std::cerr << "error: " << error << "\n";
     return 2;
   }
+  if (!check_security(f.dds, member, "robot " + member.robot_id)) return 2;
+  say_security(f.dds, "twtlkit robot " + joined(f.ids, " ") + ": ");
   // Models of the hosted robots only (their types' products, policies and static bounds).
   mdp::Scenario mine = scenario;
   mine.robots.clear();
@@ -400,6 +442,13 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
     std::cerr << "error: " << error << "\n";
     return 2;
   }
+  const std::vector<mdp::Robot>& robots = read.scenario->robots;
+  const std::size_t k = std::max<std::size_t>(1, f.robots_per_process);
+  // Every process's files are checked before any starts: one clear error instead of a child's.
+  if (!check_security(f.dds, {true, {}}, "the coordinator")) return 2;
+  for (std::size_t first = 0; first < robots.size(); first += k)
+    if (!check_security(f.dds, {false, robots[first].id}, "robot " + robots[first].id)) return 2;
+  say_security(f.dds, "twtlkit fleet: ");
   // Logs: OUT/logs/ (a scratch directory without --out).
   std::filesystem::path logs = req.out_dir.empty()
                                    ? std::filesystem::temp_directory_path() / ("twtlkit-" + f.dds.fleet)
@@ -423,6 +472,7 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
   std::vector<std::string> dds{"--fleet", f.dds.fleet, "--domain", std::to_string(f.dds.domain)};
   if (!f.dds.peers.empty()) dds.insert(dds.end(), {"--peers", f.dds.peers});
   if (!f.dds.profile.empty()) dds.insert(dds.end(), {"--dds-profile", f.dds.profile});
+  if (!f.dds.security.empty()) dds.insert(dds.end(), {"--security", f.dds.security});
 
   std::vector<std::string> coordinator{self, "coordinator", scenario,
                                        "--episodes", std::to_string(req.episodes),
@@ -447,8 +497,6 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
     std::cerr << "error: " << error << "\n";
     return 1;
   }
-  const std::vector<mdp::Robot>& robots = read.scenario->robots;
-  const std::size_t k = std::max<std::size_t>(1, f.robots_per_process);
   for (std::size_t first = 0; first < robots.size(); first += k) {
     std::vector<std::string> argv{self, "robot", scenario, "--seed", std::to_string(req.seed),
                                   "--coordinator-timeout",

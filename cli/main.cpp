@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   twtlkit::cli::register_export(app, context);
   twtlkit::cli::register_allocate(app, context);
   twtlkit::cli::register_fleet_commands(app, context);
+  twtlkit::cli::register_fleet_keys(app, context);
 
   // An unknown first word is a command the user meant: name it and the commands there are
   // (CLI11 alone would only say that a subcommand is required).

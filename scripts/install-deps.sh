@@ -15,6 +15,8 @@ packages=(
   # the fleet over DDS (fleet/): Fast DDS + its IDL compiler; Cyclone DDS (C API + idlc) for the
   # interop tests; python3 for the .msg-vs-IDL check
   libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools python3
+  # DDS Security key material and checks (fleet/dds/src/security.cpp; the tests' oracle is `openssl`)
+  libssl-dev openssl
   # the Python module (python/) and its tests
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-numpy
 )

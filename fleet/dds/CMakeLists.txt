@@ -1,3 +1,6 @@
+# OpenSSL's libcrypto: the DDS Security key material and its checks (src/security.cpp).
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+
 # fleet/dds: the fleet protocol on Fast DDS. Fast DDS headers (and the generated type support) are
 # PRIVATE here: the public headers (twtlkit/fleet/dds/bus.hpp, twtlkit/fleet/check.hpp,
 # twtlkit/fleet/protocol.hpp) are plain C++.
@@ -11,6 +14,7 @@ twtlkit_module(fleet_dds
     src/hosts.cpp
     src/transport.cpp
     src/loop.cpp
+    src/security.cpp
   DEPS twtlkit::fleet
-  PRIVATE_DEPS twtlkit::fleet_msgs Threads::Threads
+  PRIVATE_DEPS twtlkit::fleet_msgs Threads::Threads OpenSSL::Crypto
 )

@@ -31,6 +31,7 @@ twtlkit_test(fleet_dds_tests
     fleet_bus_test.cpp
     fleet_loop_test.cpp
     checkpoint_test.cpp
+    security_test.cpp
   DEPS twtlkit::fleet_dds twtlkit::mdp
   LABELS fleet)
 target_compile_definitions(fleet_dds_tests PRIVATE TWTLKIT_FLEET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -88,3 +89,10 @@ target_link_libraries(twtlkit_fault_injector PRIVATE twtlkit::fleet_dds)
 target_compile_features(twtlkit_fault_injector PRIVATE cxx_std_20)
 target_compile_definitions(fleet_fault_tests PRIVATE TWTLKIT_FAULT_INJECTOR="$<TARGET_FILE:twtlkit_fault_injector>")
 add_dependencies(fleet_fault_tests twtlkit_fault_injector)
+
+# DDS Security (issue 11): keys of `twtlkit fleet-keys` made at test time; secured = open results,
+# outsiders not admitted, a robot's credentials cannot publish assignments (the fault injector with
+# --security), expired and wrongly signed files refused by name.
+fleet_process_test(fleet_security_tests fleet_security_test.cpp)
+target_compile_definitions(fleet_security_tests PRIVATE TWTLKIT_FAULT_INJECTOR="$<TARGET_FILE:twtlkit_fault_injector>")
+add_dependencies(fleet_security_tests twtlkit_fault_injector)

@@ -41,8 +41,8 @@ const char* robot_exit_name(RobotExit exit) {
 RobotReport run_robot(Participant& participant, RobotNode& node, const Expectations& expect,
                       const RobotOptions& options, const LogSink& log) {
   Endpoints bus(participant,
-                {{Topic::RobotPresence, Topic::RobotStats, Topic::EpisodeOutcome},
-                 {Topic::CoordinatorStatus, Topic::RunParameters, Topic::Assignment},
+                {{std::begin(kRobotPublishes), std::end(kRobotPublishes)},
+                 {std::begin(kRobotSubscribes), std::end(kRobotSubscribes)},
                  expect,
                  {},
                  node.id()});
@@ -215,8 +215,8 @@ struct RobotLink::Impl {
 
   Impl(Participant& p, Expectations e, LinkOptions o, LogSink l)
       : expect(e), options(std::move(o)), log(std::move(l)),
-        bus(p, {{Topic::CoordinatorStatus, Topic::RunParameters, Topic::Assignment},
-                {Topic::RobotPresence, Topic::RobotStats, Topic::EpisodeOutcome},
+        bus(p, {{std::begin(kRobotSubscribes), std::end(kRobotSubscribes)},
+                {std::begin(kRobotPublishes), std::end(kRobotPublishes)},
                 std::move(e),
                 {},
                 {}}) {

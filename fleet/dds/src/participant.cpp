@@ -5,6 +5,8 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cctype>
+#include <ctime>
+#include <filesystem>
 
 #include "participant_impl.hpp"
 
@@ -155,6 +157,22 @@ fdds::DomainParticipantQos loopback_qos(const ParticipantOptions& o, std::string
   return qos;
 }
 
+/// The builtin security plugins on `qos`, with `files` (Fast DDS wants file:// URIs).
+void add_security(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  auto uri = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+  auto& p = qos.properties().properties();
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back(auth + "identity_ca", uri(files.identity_ca));
+  p.emplace_back(auth + "identity_certificate", uri(files.certificate));
+  p.emplace_back(auth + "private_key", uri(files.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back(access + "permissions_ca", uri(files.permissions_ca));
+  p.emplace_back(access + "governance", uri(files.governance));
+  p.emplace_back(access + "permissions", uri(files.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -172,9 +190,19 @@ Participant::Participant(const ParticipantOptions& options) : impl_(std::make_un
     qos = loopback_qos(options, impl_->description);
   }
   impl_->description += ", domain " + std::to_string(options.domain);
+  if (options.security) {
+    // Checked here, file by file: Fast DDS reports a bad file only as "cannot create participant".
+    const std::string problem =
+        security_problem(options.security->files, options.security->fleet, options.domain, std::time(nullptr));
+    if (!problem.empty()) throw SecurityError(problem);
+    add_security(qos, options.security->files);
+    impl_->description += ", DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC; " +
+                          options.security->files.certificate + ")";
+  }
   impl_->participant = factory->create_participant(options.domain, qos);
   if (!impl_->participant)
-    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain));
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) +
+                   (options.security ? " with DDS Security (the security plugins refused the files)" : ""));
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!impl_->publisher || !impl_->subscriber) {

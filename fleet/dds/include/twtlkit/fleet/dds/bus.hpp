@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "twtlkit/fleet/check.hpp"
+#include "twtlkit/fleet/dds/security.hpp"
 #include "twtlkit/fleet/protocol.hpp"
 
 namespace twtlkit::fleet::dds {
@@ -44,6 +45,12 @@ enum class Topic : std::uint8_t {
 inline constexpr Topic kTopics[] = {Topic::RobotPresence, Topic::CoordinatorStatus,
                                     Topic::RunParameters, Topic::RobotStats,
                                     Topic::Assignment,    Topic::EpisodeOutcome};
+/// The robot side's topics (the coordinator's are the reverse): what run_robot's endpoints write
+/// and read, and what a robot's DDS Security permissions allow (security.hpp).
+inline constexpr Topic kRobotPublishes[] = {Topic::RobotPresence, Topic::RobotStats,
+                                            Topic::EpisodeOutcome};
+inline constexpr Topic kRobotSubscribes[] = {Topic::CoordinatorStatus, Topic::RunParameters,
+                                             Topic::Assignment};
 
 /// "robot_presence", "coordinator_status", "run_parameters", "robot_stats", "assignment",
 /// "episode_outcome".
@@ -86,6 +93,13 @@ struct ParticipantOptions {
   std::chrono::milliseconds initial_period{40};
   std::chrono::milliseconds announcement_period{1000};
   std::chrono::milliseconds lease_duration{10000};
+  /// Opt-in: DDS Security with the builtin plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC) and
+  /// these files of the fleet `fleet` (security.hpp); checked before the participant is created.
+  struct Security {
+    SecurityFiles files;
+    std::string fleet;
+  };
+  std::optional<Security> security;
 };
 
 /// Raised when a DDS entity cannot be created (bad profile file, no free port, …).
