@@ -8,8 +8,9 @@
 //                                    codes; robot logs go to OUT/logs/.
 // DDS traffic stays on 127.0.0.1 unless --peers or --dds-profile says otherwise (fleet/dds bus.hpp).
 // --security DIR (files of `twtlkit fleet-keys`) turns on DDS Security; without it the fleet is open
-// and says so once. A process hosting several robots is one participant with the identity of its
-// first hosted robot (scenario order): DDS permissions are per topic, the same for every robot.
+// and says so once. Secured, every robot is its own participant with its own certificate (a
+// process hosting several runs several), and the coordinator accepts a robot's messages only from
+// the participant authenticated as it.
 // Exit: 0 ok; 1 bad scenario, infeasible allocation, robots missing or refused, a child failed;
 // 2 bad usage, unusable --security files.
 #include <fmt/format.h>
@@ -179,13 +180,30 @@ void register_coordinator(CLI::App& app, Context& context) {
       return;
     }
     say_security(cf->dds, "twtlkit coordinator: ");
+    // Secured: every robot's certificate (public; in DIR/robot_<id>/) names the one participant
+    // whose messages speak for that robot.
+    std::vector<fleet::dds::SubjectHash> identities;
+    if (!cf->dds.security.empty()) {
+      std::string problem;
+      const mdp::ScenarioReadResult read = mdp::read_scenario(req->scenario_text, req->scenario_file);
+      for (const mdp::Robot& r : read.scenario ? read.scenario->robots : std::vector<mdp::Robot>{}) {
+        const std::string cert = fleet::dds::security_files(cf->dds.security, {false, r.id}).certificate;
+        if (auto h = fleet::dds::subject_hash(cert, problem)) {
+          identities.push_back(*h);
+        } else {
+          std::cerr << "error: --security: robot " << r.id << ": " << problem << "\n";
+          context.exit_code = 2;
+          return;
+        }
+      }
+    }
     const std::string sha = verify::sha256_hex(req->scenario_text);
     req->threads = 1;  // one run at a time: the robots are processes
     req->progress_label = "coordinator";
     const fleet::dds::LogSink log = stderr_log("twtlkit coordinator: ");
     alloc::SolveOptions replan_options;
     replan_options.local_solver = req->solver;
-    req->run_case_one = [po = *po, cf, sha, log, replan_options](
+    req->run_case_one = [po = *po, cf, sha, log, replan_options, identities](
                             const fleet::SimulationSetup& setup,
                             const fleet::CaseOneOptions& options,
                             const fleet::AllocationSolver& solver) {
@@ -199,6 +217,7 @@ void register_coordinator(CLI::App& app, Context& context) {
       lo.robot_timeout = millis(cf->robot_timeout);
       lo.startup_timeout = millis(cf->startup_timeout);
       lo.episode_period = millis(cf->episode_period);
+      lo.robot_identities = identities;
       fleet::dds::RobotLink link(participant,
                                  fleet::Expectations{cf->dds.fleet, setup.robot_names, setup.task_names, {}},
                                  lo, [&log](const std::string& line) { log(line.substr(line.find(':') + 2)); });
@@ -292,7 +311,8 @@ int run_robots(const RobotFlags& f) {
     std::cerr << "error: " << error << "\n";
     return 2;
   }
-  if (!check_security(f.dds, member, "robot " + member.robot_id)) return 2;
+  for (std::size_t i : hosted)
+    if (!check_security(f.dds, {false, all[i]}, "robot " + all[i])) return 2;
   say_security(f.dds, "twtlkit robot " + joined(f.ids, " ") + ": ");
   // Models of the hosted robots only (their types' products, policies and static bounds).
   mdp::Scenario mine = scenario;
@@ -366,11 +386,21 @@ int run_robots(const RobotFlags& f) {
     }
   }
   try {
-    fleet::dds::Participant participant(*po);
+    // One participant for all hosted robots; secured, one per robot, each with its own identity
+    // (the coordinator accepts a robot's messages only from the participant authenticated as it).
+    std::vector<std::unique_ptr<fleet::dds::Participant>> participants;
+    participants.push_back(std::make_unique<fleet::dds::Participant>(*po));
+    if (!f.dds.security.empty())
+      for (std::size_t j = 1; j < nodes.size(); ++j) {
+        std::string unused;
+        participants.push_back(std::make_unique<fleet::dds::Participant>(*participant_options(
+            f.dds, "twtlkit robot " + nodes[j].id(), 64, unused, {false, nodes[j].id()})));
+      }
     std::vector<std::thread> threads;
     for (std::size_t j = 0; j < nodes.size(); ++j)
       threads.emplace_back([&, j] {
         try {
+          fleet::dds::Participant& participant = *participants[std::min(j, participants.size() - 1)];
           reports[j] = fleet::dds::run_robot(participant, nodes[j], expect, robot_options[j], log);
         } catch (const std::exception& e) {
           reports[j].exit = fleet::dds::RobotExit::Aborted;
@@ -446,8 +476,8 @@ int run_fleet(const SimulateRequest& req, const RunFlags& run, FleetFlags f) {
   const std::size_t k = std::max<std::size_t>(1, f.robots_per_process);
   // Every process's files are checked before any starts: one clear error instead of a child's.
   if (!check_security(f.dds, {true, {}}, "the coordinator")) return 2;
-  for (std::size_t first = 0; first < robots.size(); first += k)
-    if (!check_security(f.dds, {false, robots[first].id}, "robot " + robots[first].id)) return 2;
+  for (const mdp::Robot& r : robots)
+    if (!check_security(f.dds, {false, r.id}, "robot " + r.id)) return 2;
   say_security(f.dds, "twtlkit fleet: ");
   // Logs: OUT/logs/ (a scratch directory without --out).
   std::filesystem::path logs = req.out_dir.empty()

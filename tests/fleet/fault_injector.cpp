@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
                                                         subscribe,
                                                         {fleet, robots, tasks, {}},
                                                         {},
+                                                        {},
                                                         {}});
   } catch (const dds::DdsError& e) {
     std::printf("fault_injector: refused locally: %s\n", e.what());

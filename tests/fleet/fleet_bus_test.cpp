@@ -62,9 +62,9 @@ TEST(FleetBus, LoopMessagesRoundTripAndBadOnesAreRejected) {
   EXPECT_NE(robot_side.description().find("loopback only"), std::string::npos);
   const auto t0 = Clock::now();
   Endpoints robot(robot_side, {{Topic::RobotStats, Topic::EpisodeOutcome}, {Topic::Assignment},
-                               expect("run-1"), "robot-r2", "r2"});
+                               expect("run-1"), "robot-r2", "r2", {}});
   Endpoints coordinator(coordinator_side,
-                        {{Topic::Assignment}, {Topic::RobotStats, Topic::EpisodeOutcome}, expect("run-1"), {}, {}});
+                        {{Topic::Assignment}, {Topic::RobotStats, Topic::EpisodeOutcome}, expect("run-1"), {}, {}, {}});
   ASSERT_TRUE(wait_matched(robot, Topic::RobotStats, 1));
   ASSERT_TRUE(wait_matched(robot, Topic::EpisodeOutcome, 1));
   ASSERT_TRUE(wait_matched(coordinator, Topic::Assignment, 1));
@@ -151,7 +151,7 @@ TEST(FleetBus, LoopMessagesRoundTripAndBadOnesAreRejected) {
 TEST(FleetBus, TransientLocalReachesALateJoiner) {
   Participant coordinator_side(on_domain(212));
   Endpoints coordinator(coordinator_side,
-                        {{Topic::RunParameters, Topic::CoordinatorStatus}, {}, expect(), {}, {}});
+                        {{Topic::RunParameters, Topic::CoordinatorStatus}, {}, expect(), {}, {}, {}});
   RunParameters run;
   run.scenario_name = "small";
   run.episodes = 5;
@@ -170,7 +170,7 @@ TEST(FleetBus, TransientLocalReachesALateJoiner) {
 
   // The robot appears only now and still gets both (keep-last 1 each).
   Participant robot_side(on_domain(212));
-  Endpoints robot(robot_side, {{}, {Topic::RunParameters, Topic::CoordinatorStatus}, expect(), {}, {}});
+  Endpoints robot(robot_side, {{}, {Topic::RunParameters, Topic::CoordinatorStatus}, expect(), {}, {}, {}});
   bool have_run = false, have_status = false;
   for (int i = 0; i < 2; ++i) {
     std::optional<Inbound> in = robot.receive(Clock::now() + 5s);
@@ -208,8 +208,8 @@ TEST(FleetBus, BadOptionsAreClearErrors) {
   Participant p(on_domain(213));
   Expectations e = expect();
   e.fleet = "bad/name";
-  EXPECT_THROW((Endpoints{p, {{Topic::RobotStats}, {}, e, {}, {}}}), std::invalid_argument);
-  Endpoints only_reader(p, {{}, {Topic::RobotStats}, expect(), {}, {}});
+  EXPECT_THROW((Endpoints{p, {{Topic::RobotStats}, {}, e, {}, {}, {}}}), std::invalid_argument);
+  Endpoints only_reader(p, {{}, {Topic::RobotStats}, expect(), {}, {}, {}});
   EXPECT_THROW(only_reader.publish("", StatsMessage{}), std::logic_error);
 }
 

@@ -1,7 +1,8 @@
 // DDS Security in the fleet (issue 11), as processes on loopback: keys of `twtlkit fleet-keys`
 // written into each test's scratch directory at test time (none committed). A secured run gives
 // the open run's results byte for byte; a participant without valid credentials (no --security,
-// or keys of another CA) is not admitted and sees nothing of the run; a robot's credentials cannot
+// or keys of another CA) is not admitted and sees nothing of the run; a robot with valid
+// credentials cannot speak for another robot (its claim is rejected); a robot's credentials cannot
 // publish assignments (the fault injector tries, with a permissive governance of its own so that
 // only the robots' check of its permissions stands in the way — and, as the control, with the
 // coordinator's credentials, whose NaN assignments do arrive and are rejected); expired and wrongly
@@ -32,7 +33,7 @@ TEST(FleetSecurity, SecuredRunGivesTheOpenRunsResults) {
   const fs::path dir = scratch("security-same");
   const auto fleet = dds("sec_same", 180);
   make_keys(dir / "keys", fleet);
-  // Two robot processes (d1 g1 | g2): a process hosting two robots uses its first robot's identity.
+  // Two robot processes (d1 g1 | g2): a process hosting two robots runs two participants.
   const std::vector<std::string> flags{"--episodes", "100", "--iterations", "1", "--bounds", "adaptive",
                                        "--seed", "5", "--robots-per-process", "2", "--watchdog", "150"};
   auto t = Clock::now();
@@ -98,6 +99,40 @@ TEST(FleetSecurity, ParticipantsWithoutValidCredentialsAreNotAdmitted) {
   }
   EXPECT_EQ(children[2].exit_code, 1);
   EXPECT_EQ(children[3].exit_code, 1);
+}
+
+TEST(FleetSecurity, ARobotCannotSpeakForAnotherRobot) {
+  const fs::path dir = scratch("security-impostor");
+  const auto fleet = dds("sec_impostor", 184);
+  const fs::path keys = dir / "keys", impostor = dir / "impostor";
+  make_keys(keys, fleet);
+  // Valid files of the fleet, but robot g1's are robot d1's: a robot with valid credentials that
+  // claims another robot's id. Every file checks out (they are d1's own, consistent).
+  fs::copy(keys, impostor, fs::copy_options::recursive);
+  fs::remove_all(impostor / "robot_g1");
+  fs::copy(keys / "robot_d1", impostor / "robot_g1", fs::copy_options::recursive);
+  std::vector<Child> children;
+  children.push_back(start("coordinator",
+                           cat({"coordinator", kSmall, "--episodes", "5", "--iterations", "1", "--startup-timeout", "6"},
+                               fleet, secured(keys)),
+                           dir / "coordinator.log"));
+  const std::vector<std::string> robot_timeout{"--coordinator-timeout", "12"};
+  children.push_back(start("d1 g2", cat({"robot", kSmall, "--id", "d1", "g2"}, fleet, robot_timeout, secured(keys)),
+                           dir / "d1-g2.log"));
+  children.push_back(start("g1 as d1", cat({"robot", kSmall, "--id", "g1"}, fleet, robot_timeout, secured(impostor)),
+                           dir / "g1.log"));
+  supervise(children, Clock::now() + 60s, 3s, 0, 20s);
+  const std::string coordinator = slurp(dir / "coordinator.log");
+  EXPECT_EQ(children[0].exit_code, 1) << coordinator;
+  EXPECT_NE(coordinator.find("robot(s) g1 did not announce themselves within 6"), std::string::npos) << coordinator;
+  EXPECT_NE(coordinator.find("(wrong identity): robot_presence of robot g1 from a participant whose certificate is "
+                             "not robot g1's"),
+            std::string::npos)
+      << coordinator;
+  // d1 and g2, in one process, are two participants with their own identities: both accepted.
+  EXPECT_NE(coordinator.find("accepted robot d1"), std::string::npos) << coordinator;
+  EXPECT_NE(coordinator.find("accepted robot g2"), std::string::npos) << coordinator;
+  EXPECT_EQ(slurp(dir / "g1.log").find("accepted by the coordinator"), std::string::npos) << slurp(dir / "g1.log");
 }
 
 /// `keys`' governance with the assignment topic free of read and write access control, signed

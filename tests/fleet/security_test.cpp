@@ -5,6 +5,7 @@
 // participant's permissions or key, another domain or fleet.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -219,6 +220,49 @@ TEST(SecurityKeys, ValidityIsChecked) {
   EXPECT_EQ(problem(fresh, {false, "g1"}, real_now, 42), "");
   EXPECT_EQ(problem(fresh, {false, "g1"}, real_now + 2 * kDay, 42),
             (g1 / "permissions.p7s").string() + ": its grant is expired since " + when + " UTC");
+}
+
+TEST(SecurityKeys, ParticipantKeyCarriesTheSubjectHash) {
+  // The oracle: the DER encoding of the subject Name CN=robot_d1.sec.twtlkit written out by hand
+  // (SEQUENCE { SET { SEQUENCE { OID 2.5.4.3, UTF8String } } }), hashed by the `openssl` program.
+  const fs::path dir = write_keys("hash", spec());
+  std::string out, problem;
+  const std::optional<SubjectHash> h = subject_hash((dir / "robot_d1/cert.pem").string(), problem);
+  ASSERT_TRUE(h) << problem;
+  const std::string cn = "robot_d1.sec.twtlkit";
+  const auto n = static_cast<char>(cn.size());
+  std::string der{0x30, static_cast<char>(n + 11), 0x31, static_cast<char>(n + 9), 0x30, static_cast<char>(n + 7),
+                  0x06, 0x03, 0x55, 0x04, 0x03, 0x0c, n};
+  der += cn;
+  std::ofstream(dir / "subject.der", std::ios::binary) << der;
+  ASSERT_EQ(shell("openssl dgst -sha256 -r " + (dir / "subject.der").string(), out), 0) << out;
+  char hex[13] = {};
+  for (std::size_t i = 0; i < 6; ++i) std::snprintf(hex + 2 * i, 3, "%02x", (*h)[i]);
+  EXPECT_EQ(out.substr(0, 12), std::string(hex)) << out;
+  // A GUID prefix as PKI-DH builds it: bit 0 set, bits 1…47 the hash's first 47 bits, the rest free.
+  std::array<std::uint8_t, 12> prefix{};
+  prefix[0] = static_cast<std::uint8_t>(0x80 | ((*h)[0] >> 1));
+  for (std::size_t i = 1; i < 6; ++i)
+    prefix[i] = static_cast<std::uint8_t>(((*h)[i - 1] << 7) | ((*h)[i] >> 1));
+  for (std::size_t i = 6; i < 12; ++i) prefix[i] = static_cast<std::uint8_t>(17 * i);
+  EXPECT_TRUE(participant_key_matches(prefix, *h));
+  std::array<std::uint8_t, 12> other = prefix;
+  other[6] ^= 0xff;  // past the 48 bits PKI-DH fixes: the participant's own
+  EXPECT_TRUE(participant_key_matches(other, *h));
+  for (std::size_t bit = 0; bit < 47; ++bit) {  // any of the 47 fixed bits flipped: another subject
+    other = prefix;
+    other[(bit + 1) / 8] ^= static_cast<std::uint8_t>(0x80 >> ((bit + 1) % 8));
+    EXPECT_FALSE(participant_key_matches(other, *h)) << bit;
+  }
+  other = prefix;
+  other[0] &= 0x7f;  // not a PKI-DH participant key at all
+  EXPECT_FALSE(participant_key_matches(other, *h));
+  const std::optional<SubjectHash> g = subject_hash((dir / "robot_g1/cert.pem").string(), problem);
+  ASSERT_TRUE(g);
+  EXPECT_NE(*g, *h);
+  EXPECT_FALSE(participant_key_matches(prefix, *g));
+  EXPECT_FALSE(subject_hash((dir / "nope.pem").string(), problem));
+  EXPECT_EQ(problem, (dir / "nope.pem").string() + ": no such file");
 }
 
 TEST(SecurityKeys, MakeRefusesAnEmptyWindowAndABadFleet) {

@@ -36,6 +36,7 @@ const char* reject_reason_name(RejectReason reason) {
     case RejectReason::NotFinite: return "not finite";
     case RejectReason::OutOfRange: return "out of range";
     case RejectReason::Inconsistent: return "inconsistent";
+    case RejectReason::WrongIdentity: return "wrong identity";
   }
   return "?";
 }

@@ -9,6 +9,8 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -86,10 +88,13 @@ struct Endpoints::Impl {
         fdds::SampleInfo info;
         while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
           if (!info.valid_data) continue;
+          std::array<std::uint8_t, 12> writer{};
+          std::copy(std::begin(info.sample_identity.writer_guid().guidPrefix.value),
+                    std::end(info.sample_identity.writer_guid().guidPrefix.value), writer.begin());
           if constexpr (requires { codec::decode(sample, std::size_t{}); })
-            owner->deliver(codec::decode(sample, owner->options.expect.task_names.size()));
+            owner->deliver(codec::decode(sample, owner->options.expect.task_names.size()), writer);
           else
-            owner->deliver(codec::decode(sample));
+            owner->deliver(codec::decode(sample), writer);
         }
       });
     }
@@ -99,8 +104,32 @@ struct Endpoints::Impl {
 
   Impl(Participant::Impl& p, EndpointOptions o) : participant(p), options(std::move(o)) {}
 
+  /// The robot a robot-side message speaks for (nullptr for the coordinator's messages).
+  static const std::string* robot_named(const Message& m) {
+    if (auto* p = std::get_if<RobotPresence>(&m)) return &p->robot_id;
+    if (auto* s = std::get_if<StatsMessage>(&m)) return &s->robot_id;
+    if (auto* o = std::get_if<OutcomeMessage>(&m)) return &o->robot_id;
+    return nullptr;
+  }
+
+  /// DDS Security: a robot's message written by a participant not authenticated as that robot.
+  std::optional<Rejection> identity_problem(const Received& r, const std::array<std::uint8_t, 12>& writer) const {
+    if (options.robot_identities.empty()) return std::nullopt;
+    const std::string* robot = robot_named(r.message);
+    if (!robot) return std::nullopt;
+    const auto& ids = options.expect.robot_ids;
+    const auto at = std::find(ids.begin(), ids.end(), *robot);
+    if (at == ids.end()) return std::nullopt;  // an unknown robot: check() says so
+    if (participant_key_matches(writer, options.robot_identities.at(static_cast<std::size_t>(at - ids.begin()))))
+      return std::nullopt;
+    return Rejection{RejectReason::WrongIdentity,
+                     std::string(topic_suffix(topic_of(r.message))) + " of robot " + *robot +
+                         " from a participant whose certificate is not robot " + *robot + "'s",
+                     r.envelope.sender};
+  }
+
   /// Runs on a DDS thread: checks a decoded sample and queues it (or its rejection).
-  void deliver(codec::Decoded decoded) {
+  void deliver(codec::Decoded decoded, const std::array<std::uint8_t, 12>& writer) {
     // Another robot's assignment (the topic carries every robot's): not for this endpoint set.
     if (!options.only_robot.empty())
       if (auto* r = std::get_if<Received>(&decoded))
@@ -108,7 +137,9 @@ struct Endpoints::Impl {
           return;
     std::lock_guard lock(mutex);
     if (auto* received = std::get_if<Received>(&decoded)) {
-      if (std::optional<Rejection> bad = check(*received, options.expect)) decoded = std::move(*bad);
+      std::optional<Rejection> bad = identity_problem(*received, writer);
+      if (!bad) bad = check(*received, options.expect);
+      if (bad) decoded = std::move(*bad);
     }
     if (auto* rejection = std::get_if<Rejection>(&decoded)) counts.add(rejection->reason);
     queue.push_back(std::visit([](auto&& v) -> Inbound { return std::move(v); }, std::move(decoded)));

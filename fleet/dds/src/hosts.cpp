@@ -45,7 +45,8 @@ RobotReport run_robot(Participant& participant, RobotNode& node, const Expectati
                  {std::begin(kRobotSubscribes), std::end(kRobotSubscribes)},
                  expect,
                  {},
-                 node.id()});
+                 node.id(),
+                 {}});
   const std::string me = "robot " + node.id();
   RobotReport report;
   bool accepted = false;
@@ -219,7 +220,8 @@ struct RobotLink::Impl {
                 {std::begin(kRobotPublishes), std::end(kRobotPublishes)},
                 std::move(e),
                 {},
-                {}}) {
+                {},
+                options.robot_identities}) {
     const std::size_t n = expect.robot_ids.size();
     claim.assign(n, {});
     last_assignments.assign(n, std::nullopt);

@@ -346,6 +346,29 @@ SecurityFiles security_files(const std::string& dir, const FleetMember& member) 
           (d / "permissions_ca.pem").string(), (d / "governance.p7s").string(), (m / "permissions.p7s").string()};
 }
 
+std::optional<SubjectHash> subject_hash(const std::string& path, std::string& problem) {
+  const Cert cert = read_certificate(path, problem);
+  if (!cert) return std::nullopt;
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (!X509_NAME_digest(X509_get_subject_name(cert.get()), EVP_sha256(), md, &length) || length < 6)
+    fail("X509_NAME_digest");
+  SubjectHash h{};
+  std::copy(md, md + h.size(), h.begin());
+  return h;
+}
+
+bool participant_key_matches(const std::array<std::uint8_t, 12>& prefix, const SubjectHash& hash) {
+  // prefix bit 0 is 1, prefix bits 1…47 are hash bits 0…46 (the rest is the participant's own).
+  if ((prefix[0] & 0x80) == 0) return false;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto shifted = static_cast<std::uint8_t>((prefix[i] << 1) | (i + 1 < 6 ? prefix[i + 1] >> 7 : 0));
+    const std::uint8_t mask = i == 5 ? 0xFE : 0xFF;
+    if ((shifted & mask) != (hash[i] & mask)) return false;
+  }
+  return true;
+}
+
 std::optional<std::time_t> parse_utc_time(const std::string& text) {
   std::tm tm{};
   std::istringstream in(text);

@@ -34,8 +34,9 @@ enum class RejectReason : std::uint8_t {
   NotFinite,        ///< NaN or infinity
   OutOfRange,       ///< a probability / bound outside [0, 1], a task index past K, …
   Inconsistent,     ///< fields that contradict each other
+  WrongIdentity,    ///< DDS Security: a robot's message from a participant not authenticated as it
 };
-inline constexpr std::size_t kRejectReasons = 8;
+inline constexpr std::size_t kRejectReasons = 9;
 [[nodiscard]] const char* reject_reason_name(RejectReason reason);
 
 struct Rejection {

@@ -139,6 +139,10 @@ struct EndpointOptions {
   /// Non-empty: the assignment reader passes on only this robot's assignments (dropped on arrival,
   /// before decoding checks and queueing; not counted as rejections).
   std::string only_robot;
+  /// DDS Security (issue 11): non-empty, one per robot of expect.robot_ids, the subject hash of the
+  /// robot's certificate (security.hpp); a robot's announcement, stats or outcome is then rejected
+  /// (WrongIdentity) unless the writing participant is authenticated as that robot.
+  std::vector<SubjectHash> robot_identities;
 };
 
 /// One endpoint set: writers and readers of some fleet topics on a Participant.

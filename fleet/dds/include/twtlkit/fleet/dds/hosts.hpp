@@ -91,6 +91,9 @@ struct LinkOptions {
   /// real fleet's episodes take physical time; this lets a run on loopback take it too.
   std::chrono::milliseconds episode_period{0};
   std::chrono::milliseconds linger{3000};            ///< waiting for robots to leave at the end
+  /// DDS Security: per robot of the scenario, its certificate's subject hash; a robot's messages
+  /// are then accepted only from a participant authenticated as it (EndpointOptions).
+  std::vector<SubjectHash> robot_identities;
 };
 
 struct LinkCounters {

@@ -16,9 +16,10 @@
 //     to robot_presence, robot_stats and episode_outcome;
 //   - a robot the reverse: publish robot_presence, robot_stats, episode_outcome; subscribe to
 //     coordinator_status, run_parameters, assignment. Nothing else (default DENY). DDS permissions
-//     are per topic: which robot a stats sample speaks for is the fleet protocol's claim (the
-//     coordinator accepts loop messages only from the instance that holds the robot's claim), not
-//     the certificate.
+//     are per topic, so which robot a sample speaks for is bound separately: every robot runs its
+//     own participant with its own certificate, and the coordinator accepts a robot's
+//     announcements, stats and outcomes only from a participant authenticated as that robot
+//     (participant_key_matches).
 //
 // Files of a key directory DIR (security_files): DIR/identity_ca.pem, DIR/permissions_ca.pem,
 // DIR/governance.p7s (+ .xml, the signed text for reading), and per participant DIR/<member>/
@@ -26,6 +27,7 @@
 // private keys DIR/*_ca.key.pem let an operator add or renew participants; they are not needed at
 // run time and belong off the robots in a real deployment.
 
+#include <array>
 #include <cstdint>
 #include <ctime>
 #include <optional>
@@ -95,6 +97,17 @@ struct KeyFile {
 /// permissions grant is for the certificate's subject, `domain`, and valid now. Empty: usable.
 [[nodiscard]] std::string security_problem(const SecurityFiles& files, const std::string& fleet,
                                            std::uint32_t domain, std::time_t now);
+
+/// The first 48 bits of the SHA-256 of a certificate's subject name (X509_NAME_digest): what
+/// PKI-DH builds a participant's GUID prefix from (DDS Security 1.1, 9.3.3: the first bit 1, the
+/// next 47 bits those of the hash). Fast DDS 2.9 refuses the handshake of a participant whose
+/// GUID prefix does not carry its certificate's hash ("Bad participant_key's 47bits in c.pdata"),
+/// so an authenticated participant's GUID prefix names its certificate.
+using SubjectHash = std::array<std::uint8_t, 6>;
+/// The subject hash of the certificate in `path`; nullopt with `problem` set (naming the file).
+[[nodiscard]] std::optional<SubjectHash> subject_hash(const std::string& path, std::string& problem);
+/// Whether the participant GUID prefix `prefix` carries `hash` (the 47 bits PKI-DH fixes).
+[[nodiscard]] bool participant_key_matches(const std::array<std::uint8_t, 12>& prefix, const SubjectHash& hash);
 
 /// "YYYY-MM-DDTHH:MM:SSZ" (UTC) to a time; nullopt when it is not such a time.
 [[nodiscard]] std::optional<std::time_t> parse_utc_time(const std::string& text);
