@@ -43,6 +43,13 @@ ASAN_OPTIONS=$asan_options ctest --test-dir "$build_dir" --output-on-failure -j 
 # new-delete-type-mismatch from ~RTPSReader on every reader deleted (17 reports, all with this one
 # allocation stack). ASan has no suppression for this check, so these tests alone run without it;
 # every other ASan check, LeakSanitizer and UBSan stay on for them.
+# One of them, FleetSecurity.ParticipantsWithoutValidCredentialsAreNotAdmitted, makes Fast DDS
+# refuse a participant of another CA, and Fast DDS's PKI-DH leaks the refused certificate
+# (scripts/lsan.supp). The suppression names the Fast DDS frame, which the fast unwinder cannot
+# reach through libcrypto (no frame pointers): that test alone runs with the slow unwinder.
+slow_unwind='^FleetSecurity[.]ParticipantsWithoutValidCredentialsAreNotAdmitted$'
 ASAN_OPTIONS=$asan_options:new_delete_type_mismatch=0 ctest --test-dir "$build_dir" \
-  --output-on-failure -j "$(nproc)" -E "$exclude" -L '^fleet$' || status=1
+  --output-on-failure -j "$(nproc)" -E "$exclude|$slow_unwind" -L '^fleet$' || status=1
+ASAN_OPTIONS=$asan_options:new_delete_type_mismatch=0:fast_unwind_on_malloc=0 ctest --test-dir "$build_dir" \
+  --output-on-failure -E "$exclude" -R "$slow_unwind" || status=1
 exit $status
