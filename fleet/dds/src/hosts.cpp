@@ -41,11 +41,12 @@ const char* robot_exit_name(RobotExit exit) {
 RobotReport run_robot(Participant& participant, RobotNode& node, const Expectations& expect,
                       const RobotOptions& options, const LogSink& log) {
   Endpoints bus(participant,
-                {{Topic::RobotPresence, Topic::RobotStats, Topic::EpisodeOutcome},
-                 {Topic::CoordinatorStatus, Topic::RunParameters, Topic::Assignment},
+                {{std::begin(kRobotPublishes), std::end(kRobotPublishes)},
+                 {std::begin(kRobotSubscribes), std::end(kRobotSubscribes)},
                  expect,
                  {},
-                 node.id()});
+                 node.id(),
+                 {}});
   const std::string me = "robot " + node.id();
   RobotReport report;
   bool accepted = false;
@@ -215,11 +216,12 @@ struct RobotLink::Impl {
 
   Impl(Participant& p, Expectations e, LinkOptions o, LogSink l)
       : expect(e), options(std::move(o)), log(std::move(l)),
-        bus(p, {{Topic::CoordinatorStatus, Topic::RunParameters, Topic::Assignment},
-                {Topic::RobotPresence, Topic::RobotStats, Topic::EpisodeOutcome},
+        bus(p, {{std::begin(kRobotSubscribes), std::end(kRobotSubscribes)},
+                {std::begin(kRobotPublishes), std::end(kRobotPublishes)},
                 std::move(e),
                 {},
-                {}}) {
+                {},
+                options.robot_identities}) {
     const std::size_t n = expect.robot_ids.size();
     claim.assign(n, {});
     last_assignments.assign(n, std::nullopt);

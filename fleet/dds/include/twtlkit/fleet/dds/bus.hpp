@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "twtlkit/fleet/check.hpp"
+#include "twtlkit/fleet/dds/security.hpp"
 #include "twtlkit/fleet/protocol.hpp"
 
 namespace twtlkit::fleet::dds {
@@ -44,6 +45,12 @@ enum class Topic : std::uint8_t {
 inline constexpr Topic kTopics[] = {Topic::RobotPresence, Topic::CoordinatorStatus,
                                     Topic::RunParameters, Topic::RobotStats,
                                     Topic::Assignment,    Topic::EpisodeOutcome};
+/// The robot side's topics (the coordinator's are the reverse): what run_robot's endpoints write
+/// and read, and what a robot's DDS Security permissions allow (security.hpp).
+inline constexpr Topic kRobotPublishes[] = {Topic::RobotPresence, Topic::RobotStats,
+                                            Topic::EpisodeOutcome};
+inline constexpr Topic kRobotSubscribes[] = {Topic::CoordinatorStatus, Topic::RunParameters,
+                                             Topic::Assignment};
 
 /// "robot_presence", "coordinator_status", "run_parameters", "robot_stats", "assignment",
 /// "episode_outcome".
@@ -86,6 +93,13 @@ struct ParticipantOptions {
   std::chrono::milliseconds initial_period{40};
   std::chrono::milliseconds announcement_period{1000};
   std::chrono::milliseconds lease_duration{10000};
+  /// Opt-in: DDS Security with the builtin plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC) and
+  /// these files of the fleet `fleet` (security.hpp); checked before the participant is created.
+  struct Security {
+    SecurityFiles files;
+    std::string fleet;
+  };
+  std::optional<Security> security;
 };
 
 /// Raised when a DDS entity cannot be created (bad profile file, no free port, …).
@@ -125,6 +139,10 @@ struct EndpointOptions {
   /// Non-empty: the assignment reader passes on only this robot's assignments (dropped on arrival,
   /// before decoding checks and queueing; not counted as rejections).
   std::string only_robot;
+  /// DDS Security (issue 11): non-empty, one per robot of expect.robot_ids, the subject hash of the
+  /// robot's certificate (security.hpp); a robot's announcement, stats or outcome is then rejected
+  /// (WrongIdentity) unless the writing participant is authenticated as that robot.
+  std::vector<SubjectHash> robot_identities;
 };
 
 /// One endpoint set: writers and readers of some fleet topics on a Participant.
