@@ -3,6 +3,8 @@
 //   (a) [H^1 a]^[0,n] * [H^1 b]^[0,n] * [H^1 c]^[0,n]        n = 15 … 480
 //   (b) [H^2 a1]^[0,20] & … & [H^2 ak]^[0,20]                  k = 1 … 6
 //   (c) [[H^1 a]^[0,n] * [H^1 b]^[0,n]]^[0,3n]                 n = 15 … 120
+//   (d) [H^n a * H^n a]^[0,4n]                                  n = 50 … 800 (issue 14: (2n+1)²
+//       states holding O(n) attempts each; the cost should grow like the states, 4× per step)
 // each as the normal DFA, the relaxed DFA, and the minimized normal DFA (construction +
 // minimization timed together). Counters: states (trimmed DFA), min_states, transitions and
 // maxrss_MB — the process's peak resident set so far (ru_maxrss), so run one family member alone
@@ -71,6 +73,10 @@ std::string family_b(int k) {
   for (int i = 1; i <= k; ++i) f += (i > 1 ? " & " : "") + std::string("[H^2 a") + std::to_string(i) + "]^[0,20]";
   return f;
 }
+std::string family_d(int n) {
+  const std::string s = std::to_string(n);
+  return "[H^" + s + " a * H^" + s + " a]^[0," + std::to_string(4 * n) + "]";
+}
 std::string family_c(int n) {
   const std::string s = std::to_string(n);
   return "[[H^1 a]^[0," + s + "] * [H^1 b]^[0," + s + "]]^[0," + std::to_string(3 * n) + "]";
@@ -102,6 +108,10 @@ void register_all() {
     for (const int n : {15, 30, 60, 90, 120})
       benchmark::RegisterBenchmark(("FamilyC/" + vname + "/n=" + std::to_string(n)).c_str(), run,
                                    family_c(n), v)
+          ->Unit(benchmark::kMillisecond);
+    for (const int n : {50, 100, 200, 400, 800})
+      benchmark::RegisterBenchmark(("FamilyD/" + vname + "/n=" + std::to_string(n)).c_str(), run,
+                                   family_d(n), v)
           ->Unit(benchmark::kMillisecond);
   }
 }

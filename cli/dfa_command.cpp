@@ -90,7 +90,10 @@ int run_dfa(const DfaCommandOptions& options) {
           : options.format == "hoa" ? automata::to_hoa(dfa)
                                     : automata::to_text(dfa);
   } catch (const automata::SizeLimitExceeded& e) {
-    std::cerr << "twtlkit dfa: " << e.what() << " (raise it with --max-states)\n";
+    // Only the state limit is a flag of this command.
+    std::cerr << "twtlkit dfa: " << e.what()
+              << (e.limit() == automata::SizeLimit::States ? " (raise it with --max-states)" : "")
+              << '\n';
     return 1;
   } catch (const std::invalid_argument& e) {
     std::cerr << "twtlkit dfa: " << e.what() << '\n';

@@ -124,7 +124,14 @@ std::uint32_t OnlineMonitor::build(const logic::Formula& f,
     case Kind::Concat: key = {0, nodes_[me.parts[0]].fresh}; break;
     case Kind::And:
     case Kind::Or: key = {nodes_[me.lhs].fresh, nodes_[me.rhs].fresh}; break;
-    case Kind::Within: key = {0}; break;
+    case Kind::Within:
+      // Elapsed 0, no single attempts (the empty list, cell 0), no other attempts.
+      me.cells.intern(std::vector<std::uint32_t>{kUnknown});
+      me.cell_min_lb.push_back(kInf);
+      me.cell_max_lb.push_back(0);
+      me.cell_memo.assign(std::size_t{1} << me.bits.size(), ~std::uint64_t{0});
+      key = {0, 0};
+      break;
   }
   me.fresh = intern(id, key, /*fresh=*/true);
   return id;
@@ -133,7 +140,10 @@ std::uint32_t OnlineMonitor::build(const logic::Formula& f,
 std::size_t OnlineMonitor::memory_bytes() const {
   std::size_t bytes = nodes_.capacity() * sizeof(Node);
   for (const Node& nd : nodes_)
-    bytes += nd.states.memory_bytes() + (nd.lb.capacity() + nd.memo.capacity()) * 4;
+    bytes += nd.states.memory_bytes() + (nd.lb.capacity() + nd.memo.capacity()) * 4 +
+             nd.flags.capacity() + nd.cells.memory_bytes() +
+             (nd.cell_min_lb.capacity() + nd.cell_max_lb.capacity()) * 4 +
+             nd.cell_memo.capacity() * 8;
   return bytes;
 }
 
@@ -164,8 +174,8 @@ std::uint32_t OnlineMonitor::lower_bound(std::uint32_t n,
     case Kind::Within: {
       const Node& c = nodes_[nd.lhs];
       const std::uint32_t e = key[0];
-      std::uint32_t r = kInf;
-      for (std::size_t i = 1; i < key.size(); ++i) r = std::min(r, c.lb[key[i]]);
+      std::uint32_t r = nd.cell_min_lb[key[1]];
+      for (std::size_t i = 2; i < key.size(); ++i) r = std::min(r, c.lb[key[i]]);
       if (c.min_letters != kInf) {
         const std::uint32_t start = std::max(nd.lo, e);
         const std::uint32_t need = sat_add(start - e, c.min_letters);
@@ -191,13 +201,10 @@ std::uint32_t OnlineMonitor::intern(std::uint32_t n, std::span<const std::uint32
     if (++total_states_ > max_states_)
       throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_states_) +
                                   " subformula monitor states (DfaOptions::max_monitor_states)",
-                              total_states_);
-    memo_entries_ += std::size_t{1} << nd.bits.size();
-    if (memo_entries_ > max_memo_entries_)
-      throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_memo_entries_) +
-                                  " memoised subformula transitions (DfaOptions::max_table_entries)",
-                              memo_entries_);
+                              total_states_, SizeLimit::MonitorStates);
+    count_memo(n);
     nd.lb.push_back(lb);
+    nd.flags.push_back(state_flags(n, key));
     nd.memo.resize(nd.memo.size() + (std::size_t{1} << nd.bits.size()), kUnknown);
   }
   return id;
@@ -256,66 +263,219 @@ std::uint32_t OnlineMonitor::compute(std::uint32_t n, std::uint32_t state, logic
       return intern(n, k);
     }
     case Kind::Within: {
+      // key: elapsed e, the list of single attempts, the other attempts (increasing).
       const std::uint32_t e = key[0];
       const std::uint32_t child = nd.lhs;
       const bool bounded = mode_ == WindowMode::Bounded;
-      // Scratch buffer per recursion depth (no allocation per transition once warmed up).
+      // Scratch buffers per recursion depth (no allocation per transition once warmed up).
       if (depth_ == scratch_.size()) scratch_.emplace_back();
-      std::vector<std::uint32_t>& next = scratch_[depth_];
+      std::vector<std::uint32_t>& next = scratch_[depth_].next;
       ++depth_;
       struct Leave {
         std::size_t& depth;
         ~Leave() { --depth; }
       } leave{depth_};
+      const CellStep stepped = step_cells(n, key[1], letter);
+      if (stepped.done) return kDone;
+      std::uint32_t singles = stepped.singles;
       next.clear();
       next.push_back(0);  // elapsed, set below
-      for (std::size_t i = 1; i < key.size(); ++i) {
+      next.push_back(0);  // singles, set below
+      for (std::uint32_t u = stepped.others; u != 0; u = tail(n, u)) next.push_back(head(n, u));
+      // An attempt that is not single may become single (a chain moving on to a phase whose
+      // states compare with no other), and so may the fresh attempt.
+      const auto add = [&](std::uint32_t r) {
+        if (single(child, r))
+          singles = insert(n, singles, r);
+        else
+          next.push_back(r);
+      };
+      for (std::size_t i = 2; i < key.size(); ++i) {
         const std::uint32_t r = step(child, key[i], letter);
         if (r == kDone) return kDone;
-        if (r != kFailed) next.push_back(r);
+        if (r != kFailed) add(r);
       }
       // Every step with e ≥ a starts a new attempt (if it can still fit before b).
       const std::uint32_t m = nodes_[child].min_letters;
       if (e >= nd.lo && m != kInf && (!bounded || std::uint64_t{e} + m - 1 <= nd.hi)) {
         const std::uint32_t r = step(child, nodes_[child].fresh, letter);
         if (r == kDone) return kDone;
-        if (r != kFailed) next.push_back(r);
+        if (r != kFailed) add(r);
       }
       std::uint32_t e2 = e + 1;
       if (bounded) {
         if (e2 > nd.hi) return kFailed;
         // Drop attempts that need more letters than the window has left.
         const std::uint32_t left = nd.hi - e2 + 1;
+        singles = filter(n, singles, left);
         const auto& lb = nodes_[child].lb;
-        next.erase(std::remove_if(next.begin() + 1, next.end(),
+        next.erase(std::remove_if(next.begin() + 2, next.end(),
                                   [&](std::uint32_t s) { return lb[s] > left; }),
                    next.end());
       } else {
         e2 = std::min(e2, nd.lo);
       }
       next[0] = e2;
-      std::sort(next.begin() + 1, next.end());
-      next.erase(std::unique(next.begin() + 1, next.end()), next.end());
+      next[1] = singles;
+      std::sort(next.begin() + 2, next.end());
+      next.erase(std::unique(next.begin() + 2, next.end()), next.end());
       // Keep an antichain: only the earliest completion of an attempt matters to the window.
-      if (next.size() > 2) antichain(child, next);
+      // Single attempts are related to no other attempt, so only the others take part.
+      if (next.size() > 3) antichain(child, next, 2);
       return intern(n, next);
     }
   }
   return kFailed;
 }
 
-void OnlineMonitor::antichain(std::uint32_t child, std::vector<std::uint32_t>& next) {
-  // Attempts (next[1..], sorted by id) are only compared within a domination class
+std::uint8_t OnlineMonitor::state_flags(std::uint32_t n, std::span<const std::uint32_t> key) const {
+  // By the structure of no_later / same_when_completes below: a hold or a disjunction is the
+  // same-when-completes of itself only, a chain before its last phase is no later than another
+  // state only if its part is the same-when-completes of the other's part.
+  const Node& nd = nodes_[n];
+  switch (nd.kind) {
+    case Kind::Hold:
+    case Kind::Or: return kExact;
+    case Kind::Concat: {
+      const std::uint8_t part = nodes_[nd.parts[key[0]]].flags[key[1]];
+      const bool exact = (part & kExact) != 0;
+      const bool last = key[0] + 1 == nd.parts.size();
+      return static_cast<std::uint8_t>((exact ? kExact : 0) |
+                                       ((last ? (part & kSingle) != 0 : exact) ? kSingle : 0));
+    }
+    case Kind::And:
+    case Kind::Within: return 0;
+  }
+  return 0;
+}
+
+std::uint32_t OnlineMonitor::cons(std::uint32_t n, std::uint32_t head, std::uint32_t tail) {
+  Node& nd = nodes_[n];
+  const std::uint32_t key[2] = {head, tail};
+  const auto [id, inserted] = nd.cells.intern(key);
+  work(2);
+  if (inserted) {
+    const std::uint32_t lb = nodes_[nd.lhs].lb[head];
+    nd.cell_min_lb.push_back(std::min(lb, nd.cell_min_lb[tail]));
+    nd.cell_max_lb.push_back(std::max(lb, nd.cell_max_lb[tail]));
+    count_memo(n);
+    nd.cell_memo.resize(nd.cell_memo.size() + (std::size_t{1} << nd.bits.size()),
+                        ~std::uint64_t{0});
+  }
+  return id;
+}
+
+std::uint32_t OnlineMonitor::insert(std::uint32_t n, std::uint32_t list, std::uint32_t x) {
+  std::vector<std::uint32_t>& before = scratch_[depth_ - 1].path;
+  const std::size_t base = before.size();
+  std::uint32_t u = list;
+  for (; u != 0 && head(n, u) < x; u = tail(n, u)) before.push_back(head(n, u));
+  work(before.size() - base);
+  if (u != 0 && head(n, u) == x) {
+    before.resize(base);
+    return list;
+  }
+  u = cons(n, x, u);
+  while (before.size() > base) {
+    u = cons(n, before.back(), u);
+    before.pop_back();
+  }
+  return u;
+}
+
+std::uint32_t OnlineMonitor::filter(std::uint32_t n, std::uint32_t list, std::uint32_t left) {
+  std::vector<std::uint32_t>& kept = scratch_[depth_ - 1].path;
+  const std::size_t base = kept.size();
+  const auto& lb = nodes_[nodes_[n].lhs].lb;
+  std::uint32_t u = list;
+  std::size_t walked = 0;
+  // cell_max_lb of the empty list is 0 ≤ left, so this stops there at the latest.
+  for (; nodes_[n].cell_max_lb[u] > left; u = tail(n, u), ++walked)
+    if (lb[head(n, u)] <= left) kept.push_back(head(n, u));
+  work(walked);
+  while (kept.size() > base) {
+    u = cons(n, kept.back(), u);
+    kept.pop_back();
+  }
+  return u;
+}
+
+OnlineMonitor::CellStep OnlineMonitor::step_cells(std::uint32_t n, std::uint32_t list,
+                                                  logic::Letter letter) {
+  const auto pack = [](const CellStep& c) {
+    return c.done ? (std::uint64_t{1} << 63)
+                  : (std::uint64_t{c.singles} << 32) | std::uint64_t{c.others};
+  };
+  const auto unpack = [](std::uint64_t v) {
+    return (v >> 63) != 0 ? CellStep{true, 0, 0}
+                          : CellStep{false, static_cast<std::uint32_t>(v >> 32),
+                                     static_cast<std::uint32_t>(v)};
+  };
+  const std::uint32_t child = nodes_[n].lhs;
+  const std::uint32_t local = local_letter(nodes_[n], letter);
+  const std::size_t shift = nodes_[n].bits.size();
+  const auto memo = [&](std::uint32_t cell) -> std::uint64_t& {
+    return nodes_[n].cell_memo[(std::size_t{cell} << shift) + local];
+  };
+  // The cells from `list` down to the first one already stepped on this letter (the empty list
+  // counts as stepped), then back up: each cell is stepped once per letter.
+  std::vector<std::uint32_t>& path = scratch_[depth_ - 1].path;
+  const std::size_t base = path.size();
+  std::uint32_t u = list;
+  for (; u != 0 && memo(u) == ~std::uint64_t{0}; u = tail(n, u)) path.push_back(u);
+  CellStep result = u == 0 ? CellStep{} : unpack(memo(u));
+  work(path.size() - base + 1);
+  // insert() below uses the same scratch vector above `base`: take the cells off first.
+  while (path.size() > base) {
+    const std::uint32_t cell = path.back();
+    path.pop_back();
+    if (!result.done) {
+      const std::uint32_t r = step(child, head(n, cell), letter);
+      if (r == kDone)
+        result = CellStep{true, 0, 0};
+      else if (r != kFailed && single(child, r))
+        result.singles = insert(n, result.singles, r);
+      else if (r != kFailed)
+        result.others = cons(n, r, result.others);
+    }
+    memo(cell) = pack(result);
+  }
+  return result;
+}
+
+bool OnlineMonitor::cells_subset(std::uint32_t n, std::uint32_t a, std::uint32_t b) const {
+  for (; b != 0; b = tail(n, b)) {
+    if (a == b) return true;
+    const std::uint32_t x = head(n, b);
+    while (a != 0 && head(n, a) < x) a = tail(n, a);
+    if (a == 0 || head(n, a) != x) return false;
+    a = tail(n, a);
+  }
+  return true;
+}
+
+void OnlineMonitor::render_cells(std::uint32_t n, std::uint32_t list, std::string& s,
+                                 bool& first) const {
+  for (; list != 0; list = tail(n, list)) {
+    if (!first) s += ',';
+    first = false;
+    s += describe(nodes_[n].lhs, head(n, list));
+  }
+}
+
+void OnlineMonitor::antichain(std::uint32_t child, std::vector<std::uint32_t>& next,
+                              std::size_t first) {
+  // Attempts (next[first..], sorted by id) are only compared within a domination class
   // (no_later(x, y) ⇒ same class), and each one only against the survivors of its class so far:
   // O(k log k + k · survivors) instead of k² comparisons (issue 14: [H^n a · H^n a]^[0,4n] has
   // O(n) attempts per state and cost n⁴). An attempt is dropped when an earlier survivor is no
   // later, and drops the survivors it is strictly no later than; for the transitive relation
   // no_later this keeps the minimal attempts, the smallest id of equivalent ones.
-  const std::size_t k = next.size() - 1;
+  const std::size_t k = next.size() - first;
   work(k);
   auto& order = order_;
   order.clear();
-  for (std::size_t i = 1; i < next.size(); ++i) order.emplace_back(domination_class(child, next[i]), i);
+  for (std::size_t i = first; i < next.size(); ++i) order.emplace_back(domination_class(child, next[i]), i);
   std::sort(order.begin(), order.end());
   std::vector<char>& drop = drop_;
   drop.assign(next.size(), 0);
@@ -349,10 +509,18 @@ void OnlineMonitor::antichain(std::uint32_t child, std::vector<std::uint32_t>& n
     }
     b = e;
   }
-  std::size_t w = 1;
-  for (std::size_t i = 1; i < next.size(); ++i)
+  std::size_t w = first;
+  for (std::size_t i = first; i < next.size(); ++i)
     if (!drop[i]) next[w++] = next[i];
   next.resize(w);
+}
+
+void OnlineMonitor::count_memo(std::uint32_t n) {
+  memo_entries_ += std::size_t{1} << nodes_[n].bits.size();
+  if (memo_entries_ > max_memo_entries_)
+    throw SizeLimitExceeded("to_dfa: more than " + std::to_string(max_memo_entries_) +
+                                " memoised subformula transitions (DfaOptions::max_table_entries)",
+                            memo_entries_, SizeLimit::TableEntries);
 }
 
 void OnlineMonitor::work(std::size_t units) {
@@ -362,9 +530,9 @@ void OnlineMonitor::work(std::size_t units) {
         "to_dfa: the construction did more than " + std::to_string(max_work_) +
             " steps of work (DfaOptions::max_work) with " + std::to_string(total_states_) +
             " subformula states so far, of which " + std::to_string(nodes_[root_].states.size()) +
-            " DFA states: the DFA is at least that large and its states hold long attempt sets; "
-            "rewrite the formula (narrower windows) or raise the limit",
-        work_);
+            " DFA states: the DFA is at least that large and its windows keep many attempts "
+            "that must be compared; rewrite the formula (narrower windows) or raise the limit",
+        work_, SizeLimit::Work);
 }
 
 std::uint64_t OnlineMonitor::domination_class(std::uint32_t n, std::uint32_t x) const {
@@ -428,9 +596,11 @@ bool OnlineMonitor::no_later(std::uint32_t n, std::uint32_t x, std::uint32_t y) 
       const bool ok = mode_ == WindowMode::Bounded ? (ex <= ey && (ex == ey || ex >= nd.lo))
                                                    : ex >= ey;
       if (!ok) return false;
-      for (std::size_t j = 1; j < ky.size(); ++j) {
+      // A single attempt is no later than itself only; the others cover the others.
+      if (!cells_subset(n, kx[1], ky[1])) return false;
+      for (std::size_t j = 2; j < ky.size(); ++j) {
         bool covered = false;
-        for (std::size_t i = 1; i < kx.size() && !covered; ++i)
+        for (std::size_t i = 2; i < kx.size() && !covered; ++i)
           covered = no_later(nd.lhs, kx[i], ky[j]);
         if (!covered) return false;
       }
@@ -501,16 +671,20 @@ std::string OnlineMonitor::describe(std::uint32_t n, std::uint32_t state) const 
       part(nd.rhs, k[1]);
       s += ')';
       break;
-    case Kind::Within:
+    case Kind::Within: {
       s += "[e=";
       s += std::to_string(k[0]);
       s += ':';
-      for (std::size_t i = 1; i < k.size(); ++i) {
-        if (i > 1) s += ',';
+      bool first = true;
+      render_cells(n, k[1], s, first);
+      for (std::size_t i = 2; i < k.size(); ++i) {
+        if (!first) s += ',';
+        first = false;
         s += describe(nd.lhs, k[i]);
       }
       s += ']';
       break;
+    }
   }
   return s;
 }

@@ -8,6 +8,16 @@
 // transition function over *local* letters (the letter projected onto the propositions of the
 // subformula), so a transition of a composite state costs O(number of its parts) once its parts'
 // transitions are known.
+//
+// A window's attempt set is split in two (issue 14: [H^n a · H^n a]^[0,4n] has (2n+1)² states
+// whose sets hold O(n) attempts each, so storing and hashing them flat cost n³ time and memory):
+//   * attempts whose state can be compared with no other state ("single", e.g. a phase of a
+//     chain that is not the last one, inside a hold): no antichain work is ever needed for them,
+//     so they live in one hash-consed sorted list — cons cells (head, tail) shared by every window
+//     state that has the same tail — and the window's key holds only the list's cell id. Stepping
+//     a list on a letter is memoised per cell, so each cell is stepped once per letter, however
+//     many window states share it;
+//   * the other attempts, held flat in the key as before and reduced to an antichain.
 
 #include <cstdint>
 #include <stdexcept>
@@ -53,7 +63,17 @@ class OnlineMonitor {
     InternTable states;
     std::vector<std::uint32_t> lb;    ///< per state: least letters still needed (≥ 1)
     std::vector<std::uint32_t> memo;  ///< state × local letter → result
+    /// Per state: kExact (same_when_completes with another state is impossible) and kSingle
+    /// (no_later with another state, in either direction, is impossible).
+    std::vector<std::uint8_t> flags;
+    // Within: the hash-consed lists of single attempts (child states, increasing), cell 0 = empty.
+    InternTable cells;                     ///< key (head, tail); the empty list is key {kUnknown}
+    std::vector<std::uint32_t> cell_min_lb;  ///< per cell: min of the child's lb over the list
+    std::vector<std::uint32_t> cell_max_lb;  ///< per cell: max of the same (0 for the empty list)
+    std::vector<std::uint64_t> cell_memo;  ///< cell × local letter → CellStep (packed), or ~0
   };
+
+  static constexpr std::uint8_t kExact = 1, kSingle = 2;
 
   /// Builds the node graph of `f` (identical subformula objects share a node). Throws
   /// std::invalid_argument on a Negation node or a proposition missing from `propositions`.
@@ -104,12 +124,41 @@ class OnlineMonitor {
   std::uint32_t intern(std::uint32_t n, std::span<const std::uint32_t> key, bool fresh = false);
   [[nodiscard]] std::uint32_t lower_bound(std::uint32_t n, std::span<const std::uint32_t> key) const;
   [[nodiscard]] std::uint32_t local_letter(const Node& nd, logic::Letter letter) const;
-  /// Reduces the attempts next[1..] of a window over `child` to an antichain under no_later.
-  void antichain(std::uint32_t child, std::vector<std::uint32_t>& next);
+  /// Reduces the attempts next[first..] of a window over `child` to an antichain under no_later.
+  void antichain(std::uint32_t child, std::vector<std::uint32_t>& next, std::size_t first);
+  [[nodiscard]] std::uint8_t state_flags(std::uint32_t n, std::span<const std::uint32_t> key) const;
+  [[nodiscard]] bool single(std::uint32_t n, std::uint32_t state) const {
+    return (nodes_[n].flags[state] & kSingle) != 0;
+  }
+
+  // Lists of single attempts of Within node `n` (see the file comment).
+  struct CellStep {
+    bool done = false;         ///< some attempt of the list completes on the letter
+    std::uint32_t singles = 0;  ///< the stepped single attempts (a list)
+    std::uint32_t others = 0;   ///< stepped attempts that are no longer single (a list, any order)
+  };
+  [[nodiscard]] std::uint32_t head(std::uint32_t n, std::uint32_t cell) const {
+    return nodes_[n].cells.get(cell)[0];
+  }
+  [[nodiscard]] std::uint32_t tail(std::uint32_t n, std::uint32_t cell) const {
+    return nodes_[n].cells.get(cell)[1];
+  }
+  std::uint32_t cons(std::uint32_t n, std::uint32_t head, std::uint32_t tail);
+  /// The sorted list `list` with `x` added (unchanged if present). O(position of x).
+  std::uint32_t insert(std::uint32_t n, std::uint32_t list, std::uint32_t x);
+  /// `list` without the attempts needing more than `left` letters. O(position of the last one).
+  std::uint32_t filter(std::uint32_t n, std::uint32_t list, std::uint32_t left);
+  /// Every attempt of `list` stepped on `letter`, memoised per cell.
+  CellStep step_cells(std::uint32_t n, std::uint32_t list, logic::Letter letter);
+  /// Every element of sorted list `b` is in sorted list `a`.
+  [[nodiscard]] bool cells_subset(std::uint32_t n, std::uint32_t a, std::uint32_t b) const;
+  void render_cells(std::uint32_t n, std::uint32_t list, std::string& s, bool& first) const;
   [[nodiscard]] std::uint64_t domination_class(std::uint32_t n, std::uint32_t x) const;
   [[nodiscard]] std::uint64_t same_class(std::uint32_t n, std::uint32_t x) const;
   /// Counts work toward max_work_.
   void work(std::size_t units);
+  /// Counts the memo entries of a new state or cell of node `n` toward max_memo_entries_.
+  void count_memo(std::uint32_t n);
 
   std::vector<Node> nodes_;
   std::uint32_t root_ = 0;
@@ -119,7 +168,10 @@ class OnlineMonitor {
   std::size_t max_memo_entries_;
   std::size_t memo_entries_ = 0;
   std::unordered_map<const logic::Formula*, std::uint32_t> formula_nodes_;
-  std::deque<std::vector<std::uint32_t>> scratch_;  ///< per Within depth (deque: stable refs)
+  struct Scratch {
+    std::vector<std::uint32_t> next, path;
+  };
+  std::deque<Scratch> scratch_;  ///< per Within depth (deque: stable refs)
   std::size_t depth_ = 0;
   std::size_t max_work_;
   std::size_t work_ = 0;

@@ -324,37 +324,71 @@ TEST(Property, RelaxedDfaAcceptsExactlyTheWordsSomeRelaxationSatisfies) {
 namespace twtlkit::automata {
 namespace {
 
-// Issue 14 (1): [H^n a · H^n a]^[0,4n] has O(n) attempts per window state; comparing every pair
-// for the antichain cost n⁴. Now the construction does O(n³ log n) work for its (2n+1)²-ish
-// states (each holding O(n) attempts), so a work budget of 40·(2n+1)³ suffices, and the DFA still
-// agrees with the semantics monitor; with the default options n = 400 is refused quickly with
-// the state count reached, instead of running for hours.
+// Issue 14 (1): [H^n a · H^n a]^[0,4n] has O(n) attempts per window state. Comparing every pair
+// for the antichain cost n⁴, storing and hashing the sets flat n³; now the attempts of the first
+// phase (no attempt dominates another there) live in shared lists and the work is linear in the
+// (2n+1)² states: a budget of 10·(2n+1)² work units suffices (the flat sets needed about n/4
+// times that). The language has an independently derived minimal DFA: the word is accepted iff
+// it has 2n+2 consecutive a's starting at some s ≤ 2n−1. After t < 2n letters ending in a run
+// of k ≤ t a's the residual is "the run continues 2n+2−k more letters, or a new run starts by
+// 2n−1", all (t, k) distinct: n(2n+1) states; after 2n−1 letters (no new start left) only the
+// run matters and k = 2n, 2n+1 are new: 2 states; plus the accepting sink: 2n² + n + 3. Relaxed
+// ([0, ∞)): "2n+2 consecutive a's anywhere", run lengths 0 … 2n+1 plus the sink: 2n + 3.
 TEST(NormalDfa, DoubledHoldInWideWindowCostsAboutItsSize) {
-  const std::uint32_t n = 40;
-  const std::string text = "[H^" + std::to_string(n) + " a * H^" + std::to_string(n) + " a]^[0," +
-                           std::to_string(4 * n) + "]";
-  const auto f = parse_or_die(text);
-  const std::size_t side = 2 * n + 1;
-  const Dfa d = to_dfa(*f, DfaOptions{.max_work = 40 * side * side * side});
-  EXPECT_LE(d.num_states(), side * side + 2);
-  const auto props = logic::propositions(*f);
-  std::mt19937 rng(14);
-  for (int k = 0; k < 300; ++k) {
-    logic::Word w(rng() % (5 * n));
-    // Long runs of a with rare gaps: the words that keep many attempts alive.
-    for (auto& l : w) l = rng() % 40 == 0 ? 0u : 1u;
-    EXPECT_EQ(d.accepts(w), logic::satisfies(*f, props, w)) << "word " << k;
+  for (const std::uint32_t n : {40u, 100u}) {
+    const std::string text = "[H^" + std::to_string(n) + " a * H^" + std::to_string(n) +
+                             " a]^[0," + std::to_string(4 * n) + "]";
+    const auto f = parse_or_die(text);
+    const std::size_t side = 2 * n + 1;
+    const Dfa d = to_dfa(*f, DfaOptions{.max_work = 10 * side * side});
+    // Trimmed size: the construction's own count, the same before and after issue 14's change.
+    EXPECT_EQ(d.num_states(), side * side) << n;
+    const Dfa m = minimize(d);
+    EXPECT_EQ(m.num_states(), 2 * n * n + n + 3) << n;
+    const Dfa r = to_relaxed_dfa(*f, DfaOptions{.max_work = 10 * side * side});
+    EXPECT_EQ(r.num_states(), 2 * n + 3) << n;
+    EXPECT_EQ(minimize(r).num_states(), 2 * n + 3) << n;
+    const auto props = logic::propositions(*f);
+    std::mt19937 rng(14 + n);
+    for (int k = 0; k < 300; ++k) {
+      logic::Word w(rng() % (5 * n));
+      // Long runs of a with rare gaps: the words that keep many attempts alive.
+      for (auto& l : w) l = rng() % (k % 2 == 0 ? 40 : 150) == 0 ? 0u : 1u;
+      const bool sat = logic::satisfies(*f, props, w);
+      EXPECT_EQ(d.accepts(w), sat) << n << " word " << k;
+      EXPECT_EQ(m.accepts(w), sat) << n << " word " << k;
+    }
   }
 }
 
+// The work limit still stops a construction with the sizes reached (n = 400 costs about 5·10⁶
+// work units now, no longer 4·10⁸); the state limit stops it as soon as it is crossed, with the
+// word lengths explored and an estimate of the total ((2·400+1)² = 641,601 states).
 TEST(NormalDfa, RefusesAFormulaWhoseStatesAreTooLargeQuickly) {
   const auto f = parse_or_die("[H^400 a * H^400 a]^[0,1600]");
   try {
-    (void)to_dfa(*f, DfaOptions{.max_work = 20'000'000});
+    (void)to_dfa(*f, DfaOptions{.max_work = 1'000'000});
     FAIL() << "expected SizeLimitExceeded";
   } catch (const SizeLimitExceeded& e) {
+    EXPECT_EQ(e.limit(), SizeLimit::Work);
     EXPECT_NE(std::string(e.what()).find("DfaOptions::max_work"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("DFA states"), std::string::npos) << e.what();
+  }
+  try {
+    (void)to_dfa(*f, DfaOptions{.max_states = 100'000});
+    FAIL() << "expected SizeLimitExceeded";
+  } catch (const SizeLimitExceeded& e) {
+    EXPECT_EQ(e.limit(), SizeLimit::States);
+    EXPECT_EQ(e.count(), 100'001u);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("DfaOptions::max_states"), std::string::npos) << what;
+    // Found by words of up to about √(2·10⁵) letters, of the 1601 that can reach new states.
+    EXPECT_NE(what.find("words of up to 1600 letters"), std::string::npos) << what;
+    const auto at = what.find("roughly ");
+    ASSERT_NE(at, std::string::npos) << what;
+    const double estimate = std::stod(what.substr(at + 8));
+    EXPECT_GT(estimate, 641'601 / 2.0) << what;
+    EXPECT_LT(estimate, 641'601 * 2.0) << what;
   }
 }
 

@@ -14,16 +14,22 @@
 // Attempt sets are canonical antichains: an attempt is dropped when another one provably
 // completes no later on every continuation (structural domination, see src/monitor.cpp), or when
 // it cannot complete before the window closes. That keeps e.g. the nested family
-// [[H^1 a]^[0,n] · [H^1 b]^[0,n]]^[0,3n] at O(n²) states. The relaxed DFA reads every window as
-// [a, ∞) (satisfaction of φ(τ) is upward closed in τ), so its elapsed counters stop at a.
+// [[H^1 a]^[0,n] · [H^1 b]^[0,n]]^[0,3n] at O(n²) states. The attempts that no other attempt can
+// dominate (e.g. a chain's phase before the last one, inside a hold) are kept in hash-consed
+// sorted lists shared between window states, stepped once per list cell and letter, so that
+// [H^n a · H^n a]^[0,4n] — (2n+1)² states whose sets hold O(n) attempts each — costs O(n²),
+// not n³ (issue 14; its relaxed DFA, 2n+3 states, still costs O(n²): each of its lists is new).
+// The relaxed DFA reads every window as [a, ∞) (satisfaction of φ(τ) is upward closed in τ), so
+// its elapsed counters stop at a.
 // States that cannot reach acceptance are trimmed: rejection is a missing transition. The
 // accepting state is absorbing on every letter.
 //
 // Cost: O(Σ over subformulas of (monitor states × local letters) + DFA states × 2^|AP|) time
-// with memoised transitions, times the attempt-set size k for hashing (and k log k plus
-// k × survivors of each domination class for the antichain); memory O(Σ state sizes + DFA
-// states · 2^|AP|). DfaOptions::max_work bounds the work, so a formula whose states are large
-// is refused within seconds, naming how many states were reached.
+// with memoised transitions, plus per window transition the attempts that can be dominated
+// (hashed, sorted, compared within their domination class) and the list cells it creates
+// (each cell is one attempt; a list shared by many window states is built once); memory the
+// same. DfaOptions bounds states, table entries and work; a construction past a limit stops as
+// soon as it is crossed, naming the sizes reached and (normal DFA) a rough estimate of the total.
 
 #include <cstddef>
 #include <stdexcept>
@@ -43,22 +49,28 @@ struct DfaOptions {
   /// memoised transitions of the subformulas): 4 bytes each, so the default bounds them to 256 MB
   /// (a 2-core, 24 GB machine builds that in seconds; larger tables mean a formula to rewrite).
   std::size_t max_table_entries = 64'000'000;
-  /// Largest amount of construction work: words of monitor states hashed plus attempt
-  /// comparisons of the windows' antichains. States of nested windows can hold long attempt sets
-  /// (O(n) words each for [H^n a · H^n a]^[0,4n]), so the state limits alone would stop such a
-  /// formula only after hours; the default stops it after a few seconds.
+  /// Largest amount of construction work: words of monitor states hashed, attempt list cells
+  /// created and walked, and attempt comparisons of the windows' antichains. A window whose
+  /// attempts dominate each other rarely can hold many that must be compared; the state limits
+  /// alone would stop such a formula only late, the default stops it after a few seconds.
   std::size_t max_work = 400'000'000;
 };
 
-/// Thrown when a construction would exceed DfaOptions; `count()` is the size that was reached.
+/// The field of DfaOptions that a construction ran into.
+enum class SizeLimit { States, MonitorStates, TableEntries, Work };
+
+/// Thrown when a construction would exceed DfaOptions; `count()` is the size that was reached,
+/// `limit()` which option stopped it.
 class SizeLimitExceeded : public std::runtime_error {
  public:
-  SizeLimitExceeded(const std::string& what, std::size_t count)
-      : std::runtime_error(what), count_(count) {}
+  SizeLimitExceeded(const std::string& what, std::size_t count, SizeLimit limit)
+      : std::runtime_error(what), count_(count), limit_(limit) {}
   [[nodiscard]] std::size_t count() const { return count_; }
+  [[nodiscard]] SizeLimit limit() const { return limit_; }
 
  private:
   std::size_t count_;
+  SizeLimit limit_;
 };
 
 /// The normal DFA of φ over the alphabet 2^propositions(φ): accepts exactly the words that have a
