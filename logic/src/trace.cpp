@@ -25,6 +25,8 @@ std::string known_list(const std::vector<std::string>& props) {
 TraceResult parse_trace(std::string_view text, std::string_view file_name,
                         const std::vector<std::string>& props) {
   TraceResult result;
+  std::size_t errors = 0;
+  SourceLocation first_unlisted;
   std::size_t begin = 0;
   std::uint32_t line = 0;
   while (begin < text.size()) {
@@ -46,28 +48,46 @@ TraceResult parse_trace(std::string_view text, std::string_view file_name,
       std::size_t j = i;
       while (j < step.size() && !is_separator(step[j])) ++j;
       const std::string_view name = step.substr(i, j - i);
+      bool valid = !(name[0] >= '0' && name[0] <= '9');
+      for (char c : name) valid = valid && is_name_char(c);
+      const auto bit = proposition_bit(props, name);
+      if (valid && bit && *bit < 32) {
+        letter |= Letter{1} << *bit;
+        i = j;
+        continue;
+      }
+      // A diagnostic holds a copy of its line, so list only the first kMaxTraceErrors: a long
+      // line of bad names would otherwise cost (names × line length) time and memory.
+      if (++errors > kMaxTraceErrors) {
+        if (errors == kMaxTraceErrors + 1) first_unlisted = {std::string(file_name), line,
+                                                             static_cast<std::uint32_t>(i + 1)};
+        i = j;
+        continue;
+      }
       Diagnostic d;
       d.where = {std::string(file_name), line, static_cast<std::uint32_t>(i + 1)};
       d.source_line =
           std::string(content.substr(0, content.size() - (content.ends_with('\r') ? 1 : 0)));
       d.length = static_cast<std::uint32_t>(name.size());
-      bool valid = !(name[0] >= '0' && name[0] <= '9');
-      for (char c : name) valid = valid && is_name_char(c);
-      const auto bit = proposition_bit(props, name);
       if (!valid) {
         d.message = "'" + std::string(name) + "' is not a proposition name";
         d.expected = "names separated by blanks or commas";
-        result.diagnostics.push_back(std::move(d));
-      } else if (!bit || *bit >= 32) {
+      } else {
         d.message = "unknown proposition '" + std::string(name) + "'";
         d.expected = "one of the formula's propositions: " + known_list(props);
-        result.diagnostics.push_back(std::move(d));
-      } else {
-        letter |= Letter{1} << *bit;
       }
+      result.diagnostics.push_back(std::move(d));
       i = j;
     }
     result.word.push_back(letter);
+  }
+  if (errors > kMaxTraceErrors) {
+    Diagnostic d;
+    d.where = std::move(first_unlisted);
+    d.message = std::to_string(errors - kMaxTraceErrors) +
+                " more unknown or malformed proposition names from here on (only the first " +
+                std::to_string(kMaxTraceErrors) + " are listed)";
+    result.diagnostics.push_back(std::move(d));
   }
   return result;
 }
