@@ -42,7 +42,11 @@ run_one() {
     "$exe" -rss_limit_mb=2048 -timeout=20 "$root/fuzz/regressions/$name"/* >"$log.regressions" 2>&1 ||
       { echo "fuzz $name: a regression input fails (see $log.regressions)"; return 1; }
   fi
-  if "$exe" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+  # yaml-cpp's scanner costs about 1,400 instructions per byte (callgrind on the replay build),
+  # so scenario inputs are capped at 4 KB (the seeds are at most 2.6 KB); the others at 8 KB.
+  local max_len=8192
+  [ "$name" = scenario ] && max_len=4096
+  if "$exe" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
       -print_final_stats=1 -artifact_prefix="$findings/" "$work" >"$log" 2>&1; then
     echo "fuzz $name: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s, no finding"
   else
