@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <ctime>
 
 #include "twtlkit/alloc/certificate.hpp"
 #include "twtlkit/alloc/solve.hpp"
 #include "twtlkit/verify/confidence.hpp"
+#include "twtlkit/verify/probability_text.hpp"
 
 namespace twtlkit::fleet {
 
@@ -100,28 +100,32 @@ std::string shortfall(const AllocationProblem& problem) {
   // Per task the most it can reach, every robot on it alone: 1 − Π_i (1 − L[i][k]) (checked
   // exactly by alloc); a task below its threshold there cannot be met by any allocation.
   const alloc::InfeasibilityReport report = alloc::single_task_reachability(problem);
+  // P_k as the scenario wrote it (the loop's problems carry that text); the long exact expansion
+  // of a double becomes its shortest round-trip decimal (a requirement, not a computed bound).
+  auto threshold_text = [](const alloc::Task& t) {
+    if (t.threshold.text.size() <= 20) return t.threshold.text;
+    char buffer[32];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, t.threshold.value);
+    return ec == std::errc() ? std::string(buffer, end) : t.threshold.text;
+  };
   std::string out;
   for (alloc::TaskId k : report.unreachable) {
+    // Full precision (issue 13 §5): "at most" rounded up, the shortfall rounded down.
     const double reach = report.max_probability.at(k.index());
-    const double p = problem.tasks[k.index()].threshold.value;
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "%stask %s reaches at most %.6g with every robot on it, below P = %.6g by %.6g",
-                  out.empty() ? "" : "; ", problem.tasks[k.index()].name.c_str(), reach, p,
-                  p - reach);
-    out += line;
+    const alloc::Task& task = problem.tasks[k.index()];
+    out += (out.empty() ? "task " : "; task ") + task.name + " reaches at most " +
+           verify::probability_text(reach, verify::Rounding::Up, 15) +
+           " with every robot on it, below P = " + threshold_text(task) + " by " +
+           verify::probability_text(task.threshold.value - reach, verify::Rounding::Down, 15);
   }
   if (out.empty())
     out = "every task is reachable alone (most reachable:";
   else
     return out;
-  for (std::size_t k = 0; k < problem.num_tasks(); ++k) {
-    char part[128];
-    std::snprintf(part, sizeof part, "%s %s %.6g (P = %.6g)", k ? "," : "",
-                  problem.tasks[k].name.c_str(), report.max_probability.at(k),
-                  problem.tasks[k].threshold.value);
-    out += part;
-  }
+  for (std::size_t k = 0; k < problem.num_tasks(); ++k)
+    out += std::string(k ? ", " : " ") + problem.tasks[k].name + " " +
+           verify::probability_text(report.max_probability.at(k), verify::Rounding::Up, 15) +
+           " (P = " + threshold_text(problem.tasks[k]) + ")";
   return out + "), but the solver found no allocation meeting them all together";
 }
 

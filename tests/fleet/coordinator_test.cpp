@@ -182,6 +182,14 @@ TEST(SimCoordinator, ShortfallNamesTheTasksAndHowFarShort) {
             std::string::npos)
       << s;
   EXPECT_EQ(s.find("task u"), std::string::npos) << s;
+  // Tiny bounds keep their digits (issue 13 §5): 1 − (1 − 10⁻¹³)² ≈ 2·10⁻¹³, short by ≈ 0.5.
+  const alloc::AllocationProblem tiny =
+      alloc::make_problem("tiny", {"t"}, {0.5}, {"a", "b"}, {1, 0, 1, 0}, {1e-13, 1e-13});
+  const std::string st = shortfall(tiny);
+  EXPECT_NE(st.find("task t reaches at most 1.99999999999"), std::string::npos) << st;
+  EXPECT_NE(st.find("e-13 with every robot on it, below P = 0.5 by 0.49999999999979"),
+            std::string::npos)
+      << st;
   // Every task reachable alone: said so, with the most each reaches.
   const alloc::AllocationProblem q =
       alloc::make_problem("q", {"t"}, {0.7}, {"a", "b"}, {1, 0, 1, 0}, {0.5, 0.5});

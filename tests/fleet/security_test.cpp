@@ -196,8 +196,11 @@ TEST(SecurityKeys, ValidityIsChecked) {
                   out),
             0)
       << out;
-  EXPECT_EQ(problem(fresh, {false, "d1"}, real_now, 42), "");
-  const std::string expired = problem(fresh, {false, "d1"}, real_now + 2 * kDay, 42);
+  // Checked at a time after the re-issue: `openssl` dates the new certificate from its own clock
+  // (real_now may be a second earlier than that).
+  const std::time_t issued = std::time(nullptr);
+  EXPECT_EQ(problem(fresh, {false, "d1"}, issued, 42), "");
+  const std::string expired = problem(fresh, {false, "d1"}, issued + 2 * kDay, 42);
   EXPECT_NE(expired.find((d1 / "cert.pem").string() + ": certificate expired on"), std::string::npos) << expired;
   // The permissions grant's own window is checked too: robot g1's grant re-signed by the
   // `openssl` program with a validity ending in 1 day, its certificate valid 30 days.
