@@ -2,7 +2,6 @@
 #include "twtlkit/fleet/coordinator.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <ctime>
 
 #include "twtlkit/alloc/certificate.hpp"
@@ -60,11 +59,7 @@ AllocationProblem Coordinator::build_problem(const std::vector<RobotStats>& stat
       alloc::make_problem("episode", task_names_, thresholds_, std::move(names), value, lower);
   // P_k as the scenario states it (0.7, not the double 0.6999999999999999555…): the shortest decimal
   // that reads back as the same double, so (4) is certified against the specification's threshold.
-  for (alloc::Task& task : problem.tasks) {
-    char buffer[64];
-    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, task.threshold.value);
-    if (ec == std::errc()) task.threshold.text.assign(buffer, end);
-  }
+  for (alloc::Task& task : problem.tasks) task.threshold.text = verify::shortest_decimal(task.threshold.value);
   // Provenance of every bound, so a certificate of this problem can be audited (issue 4).
   problem.provenance.reserve(stats.size() * k_count);
   const StaticBoundReference& cert = options_.static_certificate;
@@ -103,10 +98,7 @@ std::string shortfall(const AllocationProblem& problem) {
   // P_k as the scenario wrote it (the loop's problems carry that text); the long exact expansion
   // of a double becomes its shortest round-trip decimal (a requirement, not a computed bound).
   auto threshold_text = [](const alloc::Task& t) {
-    if (t.threshold.text.size() <= 20) return t.threshold.text;
-    char buffer[32];
-    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, t.threshold.value);
-    return ec == std::errc() ? std::string(buffer, end) : t.threshold.text;
+    return t.threshold.text.size() <= 20 ? t.threshold.text : verify::shortest_decimal(t.threshold.value);
   };
   std::string out;
   for (alloc::TaskId k : report.unreachable) {

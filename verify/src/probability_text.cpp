@@ -2,8 +2,10 @@
 #include "twtlkit/verify/probability_text.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "rational.hpp"
 
@@ -92,6 +94,13 @@ std::string probability_text(double value, Rounding direction, int significant) 
 
 std::string probability_text(const ExactNumber& value, Rounding direction, int significant) {
   return format(detail::from_text(value.text), direction == Rounding::Up, std::clamp(significant, 15, 40));
+}
+
+std::string shortest_decimal(double value) {
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (ec != std::errc()) throw std::invalid_argument("shortest_decimal: cannot print");
+  return std::string(buffer, end);
 }
 
 }  // namespace twtlkit::verify

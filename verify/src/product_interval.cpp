@@ -1,7 +1,6 @@
 // Assumption-1 interval models of product MDPs (see product_interval.hpp).
 #include "twtlkit/verify/product_interval.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <algorithm>
 #include <map>
@@ -9,15 +8,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "twtlkit/verify/probability_text.hpp"
+
 namespace twtlkit::verify {
 
 ExactNumber exact_epsilon(double epsilon_estimate) {
   if (!(epsilon_estimate >= 0.0 && epsilon_estimate < 1.0))
     throw std::invalid_argument("epsilon_i must lie in [0, 1)");
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, epsilon_estimate);
-  if (ec != std::errc()) throw std::invalid_argument("epsilon_i: cannot print");
-  return *parse_exact(std::string_view(buffer, static_cast<std::size_t>(end - buffer)));
+  return *parse_exact(shortest_decimal(epsilon_estimate));
 }
 
 std::string product_state_name(const mdp::ProductMdp& product, const mdp::LabeledMdp& mdp,

@@ -22,6 +22,11 @@ enum class Rounding { Down, Up };
 /// [15, 40]), rounded in `direction`. Throws std::invalid_argument for NaN or infinity.
 [[nodiscard]] std::string probability_text(double value, Rounding direction, int significant = 17);
 
+/// The shortest decimal that reads back as `value` (std::to_chars): how an input such as a
+/// scenario's P_k or ε_i was written in every ordinary case ("0.7", not the double's exact
+/// 0.6999999999999999555…). Not a rounding in either direction: the text names the double itself.
+[[nodiscard]] std::string shortest_decimal(double value);
+
 /// The same for an exact value (e.g. a certificate's claimed rational).
 [[nodiscard]] std::string probability_text(const ExactNumber& value, Rounding direction,
                                            int significant = 17);
