@@ -8,10 +8,6 @@
 
 namespace twtlkit::fleet {
 
-const char* adaptive_rule_name(AdaptiveRule rule) {
-  return rule == AdaptiveRule::Paper ? "paper" : "max";
-}
-
 double confidence_lower_bound(std::uint64_t n, std::uint64_t n_success,
                               const ConfidenceOptions& options) {
   if (n == 0) return 0.0;

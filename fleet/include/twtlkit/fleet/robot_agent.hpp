@@ -56,9 +56,6 @@ using alloc::ConfidenceMethod;
 /// (from_data), so a certificate's provenance names the source the audit checks the number against.
 enum class AdaptiveRule { Paper, Max };
 
-/// "paper" / "max".
-[[nodiscard]] const char* adaptive_rule_name(AdaptiveRule rule);
-
 struct ConfidenceOptions {
   ConfidenceMethod method = ConfidenceMethod::Wilson;
   double z = 2.58;       ///< Wilson: z of eq. (9) (2.58 ≈ 99 % two-sided, as in the paper)
